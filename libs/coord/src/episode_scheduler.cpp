@@ -1,0 +1,86 @@
+#include "pursuit/coord/episode_scheduler.hpp"
+
+namespace pursuit::coord {
+
+void EpisodeScheduler::AddSimulator(const std::string& simulator_id, uint32_t slots) {
+  uint32_t& have = slot_count_[simulator_id];
+  for (; have < slots; ++have) slots_[next_env_id_++] = Slot{simulator_id, have};
+}
+
+std::vector<Assignment> EpisodeScheduler::RemoveSimulator(const std::string& simulator_id) {
+  std::vector<Assignment> lost;
+  for (auto it = slots_.begin(); it != slots_.end();) {
+    if (it->second.simulator_id != simulator_id) {
+      ++it;
+      continue;
+    }
+    auto run = running_.find(it->first);
+    if (run != running_.end()) {
+      lost.push_back(run->second.assignment);
+      Requeue(run->second.assignment);
+      running_.erase(run);
+    }
+    it = slots_.erase(it);
+  }
+  slot_count_.erase(simulator_id);
+  return lost;
+}
+
+void EpisodeScheduler::Enqueue(EpisodeSpec spec) { queue_.emplace_back(std::move(spec), 0); }
+
+void EpisodeScheduler::Requeue(const Assignment& a) {
+  // A retry goes to the front: it is the oldest work.
+  queue_.emplace_front(a.spec, a.attempt + 1);
+}
+
+std::vector<Assignment> EpisodeScheduler::Assign(double now_s) {
+  std::vector<Assignment> out;
+  for (const auto& [env_id, slot] : slots_) {
+    if (queue_.empty()) break;
+    if (running_.count(env_id) != 0) continue;
+    auto [spec, attempt] = std::move(queue_.front());
+    queue_.pop_front();
+    Assignment a{env_id, slot.simulator_id, slot.slot, std::move(spec), attempt};
+    running_[env_id] = Lease{a, now_s + lease_s_};
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+void EpisodeScheduler::Touch(uint32_t env_id, const EpisodeKey& key, double now_s) {
+  auto it = running_.find(env_id);
+  if (it == running_.end()) return;
+  const Assignment& a = it->second.assignment;
+  if (a.spec.episode_id == key.episode_id && a.attempt == key.attempt) {
+    it->second.deadline_s = now_s + lease_s_;
+  }
+}
+
+void EpisodeScheduler::Finish(uint32_t env_id, const EpisodeKey& key) {
+  auto it = running_.find(env_id);
+  if (it == running_.end()) return;
+  const Assignment& a = it->second.assignment;
+  if (a.spec.episode_id == key.episode_id && a.attempt == key.attempt) running_.erase(it);
+}
+
+std::vector<Assignment> EpisodeScheduler::ExpireLeases(double now_s) {
+  std::vector<Assignment> expired;
+  for (auto it = running_.begin(); it != running_.end();) {
+    if (it->second.deadline_s < now_s) {
+      expired.push_back(it->second.assignment);
+      Requeue(it->second.assignment);
+      it = running_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return expired;
+}
+
+std::optional<Assignment> EpisodeScheduler::Running(uint32_t env_id) const {
+  auto it = running_.find(env_id);
+  if (it == running_.end()) return std::nullopt;
+  return it->second.assignment;
+}
+
+}  // namespace pursuit::coord

@@ -1,0 +1,12 @@
+add_library(pursuit_core
+  src/atomic_file.cpp
+  src/config_node.cpp
+  src/logging.cpp
+  src/seeding.cpp
+  src/progress_bar.cpp)
+add_library(pursuit::core ALIAS pursuit_core)
+target_include_directories(pursuit_core PUBLIC include)
+target_link_libraries(pursuit_core
+  PUBLIC spdlog::spdlog yaml-cpp Threads::Threads
+  PRIVATE pursuit::warnings)
+set_target_properties(pursuit_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

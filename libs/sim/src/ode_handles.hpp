@@ -1,0 +1,43 @@
+#pragma once
+// RAII for ODE objects: every dWorldID, dSpaceID, dBodyID and dJointID is owned by a unique_ptr
+// whose deleter destroys it. Declare owners in creation order (world, bodies, joints) so they are
+// destroyed in reverse, before the world that holds them.
+
+#include <ode/ode.h>
+
+#include <memory>
+#include <type_traits>
+
+namespace pursuit::sim::ode {
+
+// Initialises ODE once per process (dInitODE2, thread-safe) and allocates ODE's per-thread data
+// for the calling thread. Call before creating any ODE object on a thread.
+void EnsureInitialised();
+
+struct WorldDeleter {
+  void operator()(dWorldID world) const { dWorldDestroy(world); }
+};
+struct SpaceDeleter {
+  void operator()(dSpaceID space) const { dSpaceDestroy(space); }
+};
+struct BodyDeleter {
+  void operator()(dBodyID body) const { dBodyDestroy(body); }
+};
+struct JointDeleter {
+  void operator()(dJointID joint) const { dJointDestroy(joint); }
+};
+
+using World = std::unique_ptr<std::remove_pointer_t<dWorldID>, WorldDeleter>;
+using Space = std::unique_ptr<std::remove_pointer_t<dSpaceID>, SpaceDeleter>;
+using Body = std::unique_ptr<std::remove_pointer_t<dBodyID>, BodyDeleter>;
+using Joint = std::unique_ptr<std::remove_pointer_t<dJointID>, JointDeleter>;
+
+inline World MakeWorld() {
+  EnsureInitialised();
+  return World(dWorldCreate());
+}
+inline Body MakeBody(dWorldID world) { return Body(dBodyCreate(world)); }
+// A hinge in no joint group (destroyed individually by its owner).
+inline Joint MakeHinge(dWorldID world) { return Joint(dJointCreateHinge(world, nullptr)); }
+
+}  // namespace pursuit::sim::ode

@@ -1,0 +1,66 @@
+#pragma once
+// One DomainParticipant per process (or per hosted service in tests), owning its publisher,
+// subscriber, registered types and topics. Writers and readers (writer.hpp, reader.hpp) are
+// separate RAII objects that must be destroyed before their Participant.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <map>
+#include <mutex>
+#include <string>
+
+namespace pursuit::transport {
+
+struct ParticipantOptions {
+  int domain_id = 0;
+  std::string name = "pursuit";
+  // Participant lease: a process that dies is dropped by its peers after this long (Fast DDS's
+  // default is 20 s; DESIGN.md asks for quick detection of dead services).
+  double lease_s = 2.0;
+  double announcement_s = 0.5;
+};
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // Registers PubSubT's type (once) and returns the topic `name` of that type.
+  template <typename PubSubT>
+  eprosima::fastdds::dds::Topic* TopicFor(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    eprosima::fastdds::dds::TypeSupport type(new PubSubT());
+    const std::string type_name = type.get_type_name();
+    if (registered_.count(type_name) == 0) {
+      type.register_type(participant_);
+      registered_[type_name] = true;
+    }
+    return CreateTopic(name, type_name);
+  }
+
+  eprosima::fastdds::dds::DomainParticipant* Raw() { return participant_; }
+  eprosima::fastdds::dds::Publisher* Publisher() { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* Subscriber() { return subscriber_; }
+  int DomainId() const { return domain_id_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* CreateTopic(const std::string& name, const std::string& type);
+
+  int domain_id_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, bool> registered_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace pursuit::transport

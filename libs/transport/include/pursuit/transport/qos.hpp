@@ -1,0 +1,25 @@
+#pragma once
+// QoS is chosen by purpose, here and nowhere else (DESIGN.md §4).
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace pursuit::transport {
+
+enum class Purpose {
+  kControl,     // per-env control streams: reliable, volatile, a few samples per instance
+  kExperience,  // pooled transitions: reliable, keep-all with bounded resources
+  kLatched,     // state a late joiner needs (snapshots, run config): transient-local keep-last-1
+  kHeartbeat,   // service status: latched, with a deadline and automatic liveliness
+  kRequest,     // request/reply traffic: reliable, volatile
+};
+
+eprosima::fastdds::dds::DataWriterQos WriterQos(Purpose purpose);
+eprosima::fastdds::dds::DataReaderQos ReaderQos(Purpose purpose);
+
+// Liveliness lease and status period of heartbeats, in seconds. A peer that misses its lease is
+// considered gone.
+inline constexpr double kHeartbeatPeriodS = 0.25;
+inline constexpr double kLivelinessLeaseS = 1.0;
+
+}  // namespace pursuit::transport

@@ -1,0 +1,77 @@
+#pragma once
+// A typed DataReader that hands every valid sample to a callback. Callbacks run on a Fast DDS
+// thread: they must be short and must not throw (services push into their own queue).
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "pursuit/transport/participant.hpp"
+#include "pursuit/transport/qos.hpp"
+
+namespace pursuit::transport {
+
+template <typename PubSubT>
+class Reader {
+ public:
+  using Sample = typename PubSubT::type;
+  using Callback = std::function<void(Sample&&)>;
+  // Called with the number of writers still alive when a matched writer loses liveliness.
+  using LivelinessCallback = std::function<void(int alive_writers)>;
+
+  Reader(Participant& participant, const std::string& topic, Purpose purpose, Callback callback,
+         LivelinessCallback on_liveliness = nullptr)
+      : participant_(participant), listener_(std::move(callback), std::move(on_liveliness)) {
+    auto* t = participant.template TopicFor<PubSubT>(topic);
+    reader_ = participant.Subscriber()->create_datareader(t, ReaderQos(purpose), &listener_);
+    if (reader_ == nullptr) throw std::runtime_error("cannot create DDS reader for " + topic);
+  }
+  ~Reader() {
+    reader_->set_listener(nullptr);
+    participant_.Subscriber()->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int MatchedWriters() const { return listener_.matched.load(); }
+
+ private:
+  struct Listener : eprosima::fastdds::dds::DataReaderListener {
+    Listener(Callback cb, LivelinessCallback lcb)
+        : callback(std::move(cb)), on_liveliness(std::move(lcb)) {}
+
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+      eprosima::fastdds::dds::SampleInfo info;
+      Sample sample;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) callback(std::move(sample));
+        sample = Sample();
+      }
+    }
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader* /*reader*/,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& info)
+        override {
+      matched = info.current_count;
+    }
+    void on_liveliness_changed(eprosima::fastdds::dds::DataReader* /*reader*/,
+                               const eprosima::fastdds::dds::LivelinessChangedStatus& status)
+        override {
+      if (on_liveliness && status.not_alive_count_change > 0) on_liveliness(status.alive_count);
+    }
+
+    Callback callback;
+    LivelinessCallback on_liveliness;
+    std::atomic<int> matched{0};
+  };
+
+  Participant& participant_;
+  Listener listener_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace pursuit::transport

@@ -1,0 +1,51 @@
+#pragma once
+// A typed DataWriter bound to one topic, QoS chosen by purpose.
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+
+#include <atomic>
+#include <stdexcept>
+#include <string>
+
+#include "pursuit/transport/participant.hpp"
+#include "pursuit/transport/qos.hpp"
+
+namespace pursuit::transport {
+
+template <typename PubSubT>
+class Writer {
+ public:
+  using Sample = typename PubSubT::type;
+
+  Writer(Participant& participant, const std::string& topic, Purpose purpose)
+      : participant_(participant) {
+    auto* t = participant.template TopicFor<PubSubT>(topic);
+    writer_ = participant.Publisher()->create_datawriter(t, WriterQos(purpose), &listener_);
+    if (writer_ == nullptr) throw std::runtime_error("cannot create DDS writer for " + topic);
+  }
+  ~Writer() { participant_.Publisher()->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // Returns false when the sample could not be queued (e.g. resource limits reached).
+  bool Write(const Sample& sample) { return writer_->write(const_cast<Sample*>(&sample)); }
+
+  int MatchedReaders() const { return listener_.matched.load(); }
+
+ private:
+  struct Listener : eprosima::fastdds::dds::DataWriterListener {
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter* /*writer*/,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& info)
+        override {
+      matched = info.current_count;
+    }
+    std::atomic<int> matched{0};
+  };
+
+  Participant& participant_;
+  Listener listener_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+}  // namespace pursuit::transport

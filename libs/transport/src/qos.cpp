@@ -1,0 +1,59 @@
+#include "pursuit/transport/qos.hpp"
+
+namespace pursuit::transport {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+eprosima::fastrtps::Duration_t Seconds(double s) {
+  const auto whole = static_cast<int32_t>(s);
+  return {whole, static_cast<uint32_t>((s - whole) * 1e9)};
+}
+
+template <typename Qos>
+void Apply(Purpose purpose, Qos& qos) {
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  switch (purpose) {
+    case Purpose::kControl:
+      qos.history().depth = 8;
+      break;
+    case Purpose::kExperience:
+      qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+      qos.resource_limits().max_samples = 4096;
+      qos.resource_limits().max_instances = 64;
+      qos.resource_limits().max_samples_per_instance = 4096;
+      break;
+    case Purpose::kLatched:
+      qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      qos.history().depth = 1;
+      break;
+    case Purpose::kHeartbeat:
+      qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      qos.history().depth = 1;
+      qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+      qos.liveliness().lease_duration = Seconds(kLivelinessLeaseS);
+      qos.liveliness().announcement_period = Seconds(kLivelinessLeaseS / 4.0);
+      qos.deadline().period = Seconds(4.0 * kHeartbeatPeriodS);
+      break;
+    case Purpose::kRequest:
+      qos.history().depth = 32;
+      break;
+  }
+}
+}  // namespace
+
+dds::DataWriterQos WriterQos(Purpose purpose) {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  Apply(purpose, qos);
+  return qos;
+}
+
+dds::DataReaderQos ReaderQos(Purpose purpose) {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  Apply(purpose, qos);
+  return qos;
+}
+
+}  // namespace pursuit::transport

@@ -1,0 +1,49 @@
+#pragma once
+// Local service processes for the embedded mode of `pursuit train` and `pursuit eval`: started
+// with their output in a log file, stopped with SIGTERM (then SIGKILL) when the owner goes away.
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace pursuit::services {
+
+class ChildProcess {
+ public:
+  // Starts `argv` (argv[0] is a path) with stdout and stderr appended to `log_file`.
+  ChildProcess(const std::vector<std::string>& argv, const std::string& log_file);
+  ~ChildProcess();
+  ChildProcess(ChildProcess&& other) noexcept;
+  ChildProcess& operator=(ChildProcess&&) = delete;
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t Pid() const { return pid_; }
+  bool Running();
+  // SIGTERM, wait up to `grace_s`, then SIGKILL. Returns the exit status (or -signal).
+  int Stop(double grace_s = 5.0);
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = 0;
+  bool reaped_ = false;
+};
+
+// Directory of the running executable, where the service binaries are installed beside it.
+std::string ExecutableDirectory();
+
+struct LocalServices {
+  int simulators = 1;
+  int slots = 2;
+  bool perception = true;
+  bool learner = true;
+  bool evaluator = true;
+};
+
+// Starts the services of `what` on `domain`, logs in `log_dir`/<service>.log.
+std::vector<ChildProcess> StartLocalServices(const LocalServices& what, int domain,
+                                             const std::string& log_dir,
+                                             const std::string& log_level);
+
+}  // namespace pursuit::services

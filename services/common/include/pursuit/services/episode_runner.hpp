@@ -1,0 +1,72 @@
+#pragma once
+// Runs a list of episodes on every simulator slot it discovers on the domain and hands back each
+// finished episode with its transitions. Used by the coordinator (training episodes, acted on by
+// learners) and by the evaluator (evaluation episodes, acted on by itself).
+//
+//   EpisodeCommand --> simulator slot; the Observation, Action and Reward samples of the episode
+//   come back here and are joined by coord::TransitionAssembler; the scheduler's lease on the
+//   episode is renewed by every sample, and an episode whose lease expires (dead or hung
+//   simulator) is re-run with the next attempt number; samples of the old attempt are dropped.
+
+#include <atomic>
+#include <functional>
+#include <set>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "pursuit/coord/episode_scheduler.hpp"
+#include "pursuit/coord/transition_assembler.hpp"
+#include "pursuit/core/blocking_queue.hpp"
+#include "pursuit/msg/controlPubSubTypes.h"
+#include "pursuit/services/status_board.hpp"
+
+namespace pursuit::services {
+
+struct RunnerOptions {
+  std::string actor;       // who answers observations: topics::kLearnerActor or a service id
+  double lease_s = 15.0;
+  double timeout_s = 0.0;  // give up after this long without progress (0: 4 leases)
+};
+
+struct RunnerCounters {
+  uint64_t committed = 0;
+  uint64_t failed = 0;
+  uint64_t retried = 0;
+  uint64_t duplicates = 0;
+  uint64_t stale = 0;
+};
+
+class EpisodeRunner {
+ public:
+  using OnEpisode = std::function<void(coord::CompletedEpisode&&)>;
+
+  EpisodeRunner(transport::Participant& participant, const PeerDirectory& peers,
+                RunnerOptions options);
+
+  // Blocks until every episode finished (committed or failed), `stop` is set, or no progress
+  // was made for the timeout (throws std::runtime_error then).
+  void Run(const std::vector<coord::EpisodeSpec>& episodes, const OnEpisode& on_episode,
+           const std::atomic<bool>& stop);
+
+  const RunnerCounters& Counters() const { return counters_; }
+
+ private:
+  using Event = std::variant<msg::Observation, msg::Action, msg::Reward>;
+  // Adds slots of new simulators and re-queues the episodes of simulators that went away.
+  void RefreshSimulators(coord::EpisodeScheduler& scheduler);
+  void Dispatch(const coord::Assignment& a);
+
+  const PeerDirectory& peers_;
+  RunnerOptions options_;
+  RunnerCounters counters_;
+  std::set<std::string> known_simulators_;
+  std::vector<coord::EpisodeKey> lost_attempts_;
+  core::BlockingQueue<Event> events_;
+  transport::Writer<msg::EpisodeCommandPubSubType> commands_;
+  transport::Reader<msg::ObservationPubSubType> observations_;
+  transport::Reader<msg::ActionPubSubType> actions_;
+  transport::Reader<msg::RewardPubSubType> rewards_;
+};
+
+}  // namespace pursuit::services

@@ -1,0 +1,59 @@
+#pragma once
+// Evaluator service: answers EvalRequest over request/reply. It runs the requested episodes on
+// the simulators of the domain, acting itself with the requested policy, frozen (no exploration,
+// no learning), and replies with seed 000's metrics aggregated over episodes and repeats, plus
+// the trace of the first episode for plots. Bad requests (unknown scenario or policy, zero
+// episodes) get an error reply that says what is accepted.
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "pursuit/core/blocking_queue.hpp"
+#include "pursuit/learn/policy.hpp"
+#include "pursuit/msg/controlPubSubTypes.h"
+#include "pursuit/msg/evalPubSubTypes.h"
+#include "pursuit/services/episode_runner.hpp"
+#include "pursuit/services/service.hpp"
+#include "pursuit/services/status_board.hpp"
+#include "pursuit/transport/request_reply.hpp"
+
+namespace pursuit::services {
+
+struct EvaluatorOptions {
+  std::string service_id;
+  double lease_s = 15.0;
+};
+
+class EvaluatorService final : public Service {
+ public:
+  EvaluatorService(transport::Participant& participant, EvaluatorOptions options);
+  ~EvaluatorService() override;
+  void Run() override;  // the acting loop
+
+  msg::EvalReport Handle(const msg::EvalRequest& request);
+
+ private:
+  Counters CountersNow() const;
+
+  std::string id_;
+  EvaluatorOptions options_;
+  PeerDirectory peers_;
+  EpisodeRunner runner_;
+  std::mutex policy_mutex_;
+  std::unique_ptr<learn::Policy> policy_;
+  std::string policy_name_;
+  core::BlockingQueue<msg::Observation> observations_in_;
+  uint64_t next_episode_id_ = 1ULL << 62U;  // apart from training episode ids
+  std::atomic<uint64_t> requests_{0};
+  std::atomic<uint64_t> episodes_{0};
+  std::atomic<uint64_t> actions_{0};
+  transport::Writer<msg::ActionPubSubType> actions_out_;
+  transport::Reader<msg::ObservationPubSubType> observation_reader_;
+  StatusPublisher status_;
+  std::unique_ptr<transport::Replier<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>>
+      replier_;
+};
+
+}  // namespace pursuit::services

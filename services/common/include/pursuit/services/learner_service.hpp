@@ -1,0 +1,60 @@
+#pragma once
+// Learner service: hosts policies behind learn::Policy and answers, in batches, every
+// Observation addressed to the "learner" actor whose behaviour it hosts. It receives all pooled
+// Experience (every behaviour's), which learning policies will replay; hand-coded controllers
+// only count it. Policies are built on first use, calibrated for the scenario of the env's
+// EpisodeCommand.
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "pursuit/core/blocking_queue.hpp"
+#include "pursuit/learn/policy.hpp"
+#include "pursuit/msg/controlPubSubTypes.h"
+#include "pursuit/msg/experiencePubSubTypes.h"
+#include "pursuit/services/service.hpp"
+#include "pursuit/services/status_board.hpp"
+
+namespace pursuit::services {
+
+struct LearnerOptions {
+  std::string service_id;
+  std::vector<std::string> behaviours;  // hosted policies; empty: every built-in one
+};
+
+class LearnerService final : public Service {
+ public:
+  LearnerService(transport::Participant& participant, LearnerOptions options);
+  void Run() override;
+
+ private:
+  using Event = std::variant<msg::EpisodeCommand, msg::Observation>;
+  void ActOn(std::vector<msg::Observation>& batch);
+  learn::Policy& PolicyFor(const std::string& behaviour, const std::string& calibration_key,
+                           const msg::EpisodeCommand& command);
+  Counters CountersNow() const;
+
+  std::string id_;
+  std::set<std::string> behaviours_;
+  // env id -> the command of the episode running there (behaviour and scenario)
+  std::map<uint32_t, msg::EpisodeCommand> commands_;
+  std::map<std::string, std::unique_ptr<learn::Policy>> policies_;  // by behaviour + scenario
+  std::vector<msg::Observation> waiting_;  // observations that arrived before their command
+  core::BlockingQueue<Event> events_;
+  std::atomic<uint64_t> actions_{0};
+  std::atomic<uint64_t> batches_{0};
+  std::atomic<uint64_t> transitions_{0};
+  std::atomic<uint64_t> experience_batches_{0};
+  transport::Writer<msg::ActionPubSubType> actions_out_;
+  transport::Reader<msg::EpisodeCommandPubSubType> command_reader_;
+  transport::Reader<msg::ObservationPubSubType> observation_reader_;
+  transport::Reader<msg::ExperiencePubSubType> experience_reader_;
+  StatusPublisher status_;
+};
+
+}  // namespace pursuit::services

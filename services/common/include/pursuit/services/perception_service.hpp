@@ -1,0 +1,52 @@
+#pragma once
+// Perception service: SensorFrame -> Observation. Keeps one head feature extractor (template
+// tracker) per env, reset when a new episode attempt starts. The observation is the head state of
+// seed 000 Fig. 4: [theta, theta_dot, x_px, dx_pxps, visible]. Malformed or oversize frames are
+// refused and counted; no observation is published for them.
+
+#include <atomic>
+#include <map>
+#include <string>
+
+#include "pursuit/core/blocking_queue.hpp"
+#include "pursuit/msg/controlPubSubTypes.h"
+#include "pursuit/perception/head_features.hpp"
+#include "pursuit/services/service.hpp"
+#include "pursuit/services/status_board.hpp"
+
+namespace pursuit::services {
+
+struct PerceptionOptions {
+  std::string service_id;
+  perception::HeadFeatureConfig features;
+};
+
+class PerceptionService final : public Service {
+ public:
+  PerceptionService(transport::Participant& participant, PerceptionOptions options);
+  void Run() override;
+
+  // Pure processing of one frame (also used by the in-process benchmark); false when refused.
+  bool Process(const msg::SensorFrame& frame, msg::Observation& out);
+
+ private:
+  struct EnvState {
+    uint64_t episode_id = ~0ULL;
+    uint32_t attempt = 0;
+    perception::HeadFeatureExtractor extractor;
+  };
+  Counters CountersNow() const;
+
+  std::string id_;
+  PerceptionOptions options_;
+  std::map<uint32_t, EnvState> envs_;
+  core::BlockingQueue<msg::SensorFrame> frames_in_;
+  std::atomic<uint64_t> frames_{0};
+  std::atomic<uint64_t> refused_{0};
+  std::atomic<uint64_t> not_visible_{0};
+  transport::Writer<msg::ObservationPubSubType> observations_;
+  transport::Reader<msg::SensorFramePubSubType> reader_;
+  StatusPublisher status_;
+};
+
+}  // namespace pursuit::services

@@ -1,0 +1,21 @@
+#pragma once
+// A service is a class with Run() (blocks until Stop()) over a transport participant, so that a
+// test can host several in one process and a main() stays a page.
+
+#include <atomic>
+
+namespace pursuit::services {
+
+class Service {
+ public:
+  virtual ~Service() = default;
+  virtual void Run() = 0;
+  void Stop() { stop_requested_ = true; }
+  bool StopRequested() const { return stop_requested_; }
+  const std::atomic<bool>& StopFlag() const { return stop_requested_; }
+
+ private:
+  std::atomic<bool> stop_requested_{false};
+};
+
+}  // namespace pursuit::services

@@ -1,0 +1,102 @@
+#include "pursuit/services/child_process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace pursuit::services {
+
+ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_file) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> args;
+  args.reserve(argv.size() + 1);
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  }
+}
+
+ChildProcess::ChildProcess(ChildProcess&& other) noexcept
+    : pid_(other.pid_), status_(other.status_), reaped_(other.reaped_) {
+  other.pid_ = -1;
+}
+
+ChildProcess::~ChildProcess() {
+  if (pid_ > 0 && !reaped_) Stop(3.0);
+}
+
+bool ChildProcess::Running() {
+  if (pid_ <= 0 || reaped_) return false;
+  const pid_t r = ::waitpid(pid_, &status_, WNOHANG);
+  if (r == pid_) reaped_ = true;
+  return !reaped_;
+}
+
+int ChildProcess::Stop(double grace_s) {
+  if (pid_ <= 0) return 0;
+  if (Running()) {
+    ::kill(pid_, SIGTERM);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+    while (Running() && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (Running()) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, &status_, 0);
+      reaped_ = true;
+    }
+  }
+  if (WIFEXITED(status_)) return WEXITSTATUS(status_);
+  if (WIFSIGNALED(status_)) return -WTERMSIG(status_);
+  return 0;
+}
+
+std::string ExecutableDirectory() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return ".";
+  return exe.parent_path().string();
+}
+
+std::vector<ChildProcess> StartLocalServices(const LocalServices& what, int domain,
+                                             const std::string& log_dir,
+                                             const std::string& log_level) {
+  std::filesystem::create_directories(log_dir);
+  const std::string bin = ExecutableDirectory();
+  const std::string d = std::to_string(domain);
+  std::vector<ChildProcess> children;
+  const auto start = [&](const std::string& name, const std::string& log,
+                         std::vector<std::string> extra) {
+    std::vector<std::string> argv{bin + "/" + name, "--domain", d, "--log-level", log_level};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    children.emplace_back(argv, log_dir + "/" + log + ".log");
+  };
+  for (int i = 0; i < what.simulators; ++i) {
+    start("pursuit-simulator", "simulator-" + std::to_string(i),
+          {"--slots", std::to_string(what.slots)});
+  }
+  if (what.perception) start("pursuit-perception", "perception", {});
+  if (what.learner) start("pursuit-learner", "learner", {});
+  if (what.evaluator) start("pursuit-evaluator", "evaluator", {});
+  return children;
+}
+
+}  // namespace pursuit::services

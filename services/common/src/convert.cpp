@@ -1,0 +1,109 @@
+#include "pursuit/services/convert.hpp"
+
+namespace pursuit::services {
+
+void FillSensorFrame(const sim::SensorReading& reading, msg::SensorFrame& frame) {
+  const cv::Mat& img = reading.image;
+  frame.width(static_cast<uint16_t>(img.cols));
+  frame.height(static_cast<uint16_t>(img.rows));
+  frame.encoding("mono8");
+  auto& data = frame.data();
+  data.resize(static_cast<size_t>(img.cols) * static_cast<size_t>(img.rows));
+  for (int r = 0; r < img.rows; ++r) {
+    const uint8_t* row = img.ptr<uint8_t>(r);
+    std::copy(row, row + img.cols, data.begin() + static_cast<ptrdiff_t>(r) * img.cols);
+  }
+  frame.proprioception(reading.proprioception);
+  frame.sim_time_s(reading.time_s);
+}
+
+std::optional<cv::Mat> FrameImage(const msg::SensorFrame& frame, std::string& error) {
+  if (frame.encoding() != "mono8") {
+    error = "encoding '" + frame.encoding() + "' is not supported; accepted: mono8";
+    return std::nullopt;
+  }
+  const int w = frame.width();
+  const int h = frame.height();
+  if (w <= 0 || h <= 0 || w > kMaxFrameSide || h > kMaxFrameSide) {
+    error = "frame size " + std::to_string(w) + "x" + std::to_string(h) +
+            " is out of range; accepted: 1.." + std::to_string(kMaxFrameSide) + " per side";
+    return std::nullopt;
+  }
+  const size_t expected = static_cast<size_t>(w) * static_cast<size_t>(h);
+  if (frame.data().size() != expected) {
+    error = "frame carries " + std::to_string(frame.data().size()) + " bytes, expected " +
+            std::to_string(expected) + " for " + std::to_string(w) + "x" + std::to_string(h) +
+            " mono8";
+    return std::nullopt;
+  }
+  // A view, no copy: the frame outlives the use of the image.
+  return cv::Mat(h, w, CV_8UC1, const_cast<uint8_t*>(frame.data().data()));
+}
+
+std::vector<msg::NamedValue> ToMsg(const sim::NamedValues& values) {
+  std::vector<msg::NamedValue> out;
+  out.reserve(values.size());
+  for (const auto& [name, value] : values) {
+    msg::NamedValue nv;
+    nv.name(name);
+    nv.value(value);
+    out.push_back(std::move(nv));
+  }
+  return out;
+}
+
+coord::NamedValues FromMsg(const std::vector<msg::NamedValue>& values) {
+  coord::NamedValues out;
+  out.reserve(values.size());
+  for (const auto& nv : values) out.emplace_back(nv.name(), nv.value());
+  return out;
+}
+
+coord::StepObservation FromMsg(const msg::Observation& obs) {
+  return coord::StepObservation{obs.features(), obs.visible(), obs.terminal()};
+}
+
+coord::StepAction FromMsg(const msg::Action& action) {
+  return coord::StepAction{action.values(), action.behaviour()};
+}
+
+coord::StepReward FromMsg(const msg::Reward& reward) {
+  coord::StepReward r;
+  r.reward = reward.reward();
+  r.terminated = reward.terminated();
+  r.truncated = reward.truncated();
+  r.success = reward.success();
+  r.status = reward.status();
+  r.status_detail = reward.status_detail();
+  r.terms = FromMsg(reward.terms());
+  r.ground_truth = FromMsg(reward.ground_truth());
+  return r;
+}
+
+msg::Transition ToMsg(const coord::Transition& t) {
+  msg::Transition m;
+  m.episode_id(t.episode_id);
+  m.attempt(t.attempt);
+  m.step(t.step);
+  m.behaviour(t.behaviour);
+  m.observation(t.observation);
+  m.action(t.action);
+  m.reward(t.reward);
+  m.next_observation(t.next_observation);
+  m.terminated(t.terminated);
+  m.truncated(t.truncated);
+  return m;
+}
+
+coord::EpisodeKey KeyOf(const msg::Observation& m) { return {m.episode_id(), m.attempt()}; }
+coord::EpisodeKey KeyOf(const msg::Action& m) { return {m.episode_id(), m.attempt()}; }
+coord::EpisodeKey KeyOf(const msg::Reward& m) { return {m.episode_id(), m.attempt()}; }
+
+double Lookup(const coord::NamedValues& values, const std::string& name, double fallback) {
+  for (const auto& [n, v] : values) {
+    if (n == name) return v;
+  }
+  return fallback;
+}
+
+}  // namespace pursuit::services

@@ -1,0 +1,234 @@
+#include "pursuit/services/coordinator.hpp"
+
+#include <chrono>
+#include <sstream>
+#include <thread>
+
+#include "pursuit/core/clock.hpp"
+#include "pursuit/core/errors.hpp"
+#include "pursuit/core/logging.hpp"
+#include "pursuit/core/progress_bar.hpp"
+#include "pursuit/core/seeding.hpp"
+#include "pursuit/msg/evalPubSubTypes.h"
+#include "pursuit/msg/experiencePubSubTypes.h"
+#include "pursuit/services/convert.hpp"
+#include "pursuit/services/episode_runner.hpp"
+#include "pursuit/services/report.hpp"
+#include "pursuit/services/status_board.hpp"
+#include "pursuit/services/topics.hpp"
+#include "pursuit/transport/request_reply.hpp"
+
+namespace pursuit::services {
+
+namespace {
+constexpr size_t kTransitionsPerExperience = 256;  // keeps samples well under 64 KiB
+
+double LearnerTransitionsReceived(const PeerDirectory& peers) {
+  double total = 0.0;
+  for (const auto& s : peers.Live("learner")) total += CounterValue(s, "transitions_received", 0);
+  return total;
+}
+}  // namespace
+
+void WaitForServices(const PeerDirectory& peers, const std::vector<std::string>& kinds,
+                     double timeout_s) {
+  const double until = core::MonotonicSeconds() + timeout_s;
+  std::vector<std::string> missing;
+  do {
+    missing.clear();
+    for (const auto& k : kinds) {
+      if (peers.Live(k).empty()) missing.push_back(k);
+    }
+    if (missing.empty()) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  } while (core::MonotonicSeconds() < until);
+  std::string refused;
+  if (peers.Refused() > 0) {
+    refused = "; " + std::to_string(peers.Refused()) +
+              " peer(s) were refused for a mismatched message schema";
+  }
+  throw std::runtime_error("no live " + core::JoinNames(missing) + " service on the domain after " +
+                           std::to_string(static_cast<int>(timeout_s)) + " s" + refused);
+}
+
+nlohmann::json RequestEvaluation(transport::Participant& participant, const std::string& client_id,
+                                 const std::string& policy, const std::string& scenario,
+                                 const std::string& scenario_yaml, uint32_t episodes,
+                                 uint32_t repeats, uint64_t seed, double timeout_s) {
+  transport::Requester<msg::EvalRequestPubSubType, msg::EvalReportPubSubType> requester(
+      participant, topics::kEvalService, client_id);
+  if (!requester.WaitForService(std::chrono::seconds(15))) {
+    throw std::runtime_error("no evaluator answers on the domain");
+  }
+  msg::EvalRequest request;
+  request.policy(policy);
+  request.scenario(scenario);
+  request.scenario_yaml(scenario_yaml);
+  request.episodes(episodes);
+  request.repeats(repeats);
+  request.seed(seed);
+  const auto reply = requester.Call(
+      request, std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000.0)));
+  if (!reply) {
+    throw std::runtime_error("the evaluator did not answer within " +
+                             std::to_string(static_cast<int>(timeout_s)) + " s");
+  }
+  if (reply->status() != 0) throw core::UsageError(reply->error());
+  return nlohmann::json::parse(reply->result_json());
+}
+
+nlohmann::json RunTraining(transport::Participant& participant, const Experiment& experiment,
+                           coord::RunDirectory& run, const CoordinatorOptions& options,
+                           const std::atomic<bool>& stop) {
+  auto log = core::Logger("coordinator");
+  const std::string id =
+      options.service_id.empty() ? MakeServiceId("coordinator") : options.service_id;
+  const core::Stopwatch wall;
+  PeerDirectory peers(participant);
+  transport::Writer<msg::ExperiencePubSubType> experience(participant, topics::kExperience,
+                                                          transport::Purpose::kExperience);
+  std::atomic<uint64_t> published{0};
+  StatusPublisher status(participant, ServiceIdentity{id, "coordinator", 0}, [&] {
+    return Counters{{"transitions_published", static_cast<double>(published.load())}};
+  });
+
+  std::vector<std::string> needed{"simulator", "perception", "learner"};
+  if (!experiment.eval.scenarios.empty()) needed.push_back("evaluator");
+  WaitForServices(peers, needed, experiment.services.wait_for_services_s);
+  const size_t learners = peers.Live("learner").size();
+  // Experience is volatile: wait until every learner's reader is matched before sending any.
+  const double match_until = core::MonotonicSeconds() + 10.0;
+  while (experience.MatchedReaders() < static_cast<int>(learners) &&
+         core::MonotonicSeconds() < match_until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  log->info("{} simulator(s), {} learner(s) on the domain", peers.Live("simulator").size(),
+            learners);
+
+  std::vector<coord::EpisodeSpec> specs;
+  for (int i = 0; i < experiment.train.episodes; ++i) {
+    const auto episode = static_cast<uint64_t>(i);
+    specs.push_back({episode, core::EpisodeSeed(experiment.seed, episode),
+                     experiment.train.scenario,
+                     ScenarioOverrides(experiment, experiment.train.scenario),
+                     experiment.train.behaviour});
+  }
+
+  EpisodeRunner runner(participant, peers,
+                       RunnerOptions{topics::kLearnerActor, experiment.services.lease_s, 0.0});
+  core::ProgressBar bar("train", experiment.train.episodes);
+  uint64_t env_steps = 0;
+  uint64_t episodes_done = 0;
+  uint64_t batch_id = 0;
+  double batch_reward = 0.0;
+  int batch_episodes = 0;
+  double reward_sum = 0.0;
+  int iteration = 0;
+  std::vector<std::vector<double>> curve;  // iteration, episodes, env_steps, mean reward
+  const std::vector<std::string> columns{"iteration", "episodes", "env_steps", "mean_reward",
+                                         "steps_per_s", "wall_s"};
+
+  runner.Run(
+      specs,
+      [&](coord::CompletedEpisode&& ep) {
+        ++episodes_done;
+        if (!ep.failed) {
+          for (size_t start = 0; start < ep.transitions.size();
+               start += kTransitionsPerExperience) {
+            msg::Experience batch;
+            batch.coordinator_id(id);
+            batch.batch_id(batch_id++);
+            const size_t end = std::min(ep.transitions.size(), start + kTransitionsPerExperience);
+            for (size_t i = start; i < end; ++i) batch.transitions().push_back(ToMsg(ep.transitions[i]));
+            experience.Write(batch);
+            published += end - start;
+          }
+          env_steps += ep.transitions.size();
+          batch_reward += ep.total_reward;
+          reward_sum += ep.total_reward;
+        }
+        ++batch_episodes;
+        const double elapsed = wall.Seconds();
+        if (batch_episodes == experiment.train.episodes_per_batch ||
+            episodes_done == specs.size()) {
+          const double mean = batch_reward / batch_episodes;
+          const std::vector<double> row{static_cast<double>(iteration),
+                                        static_cast<double>(episodes_done),
+                                        static_cast<double>(env_steps), mean,
+                                        static_cast<double>(env_steps) / elapsed, elapsed};
+          run.AppendMetrics(columns, row);
+          curve.push_back(row);
+          ++iteration;
+          batch_reward = 0.0;
+          batch_episodes = 0;
+        }
+        if (options.progress) {
+          std::ostringstream suffix;
+          suffix.precision(3);
+          suffix << static_cast<long>(static_cast<double>(env_steps) / elapsed) << " steps/s"
+                 << "  mean reward " << reward_sum / static_cast<double>(episodes_done);
+          bar.Update(static_cast<long>(episodes_done), suffix.str());
+        }
+      },
+      stop);
+  const double train_s = wall.Seconds();
+  if (options.progress) {
+    std::ostringstream suffix;
+    suffix << env_steps << " steps in " << static_cast<int>(train_s) << " s";
+    bar.Finish(suffix.str());
+  }
+
+  // Every committed transition must reach every learner: wait for their counters to catch up.
+  const double expected = static_cast<double>(published.load()) * static_cast<double>(learners);
+  const double receipt_until = core::MonotonicSeconds() + 10.0;
+  while (LearnerTransitionsReceived(peers) < expected && core::MonotonicSeconds() < receipt_until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+
+  nlohmann::json report;
+  report["experiment"] = experiment.name;
+  report["seed"] = experiment.seed;
+  report["env_steps"] = env_steps;
+  report["episodes"] = episodes_done;
+  report["train_s"] = train_s;
+  const auto& counters = runner.Counters();
+  report["transitions"] = {{"published", published.load()},
+                           {"received_by_learners", LearnerTransitionsReceived(peers)},
+                           {"learners", learners},
+                           {"committed_episodes", counters.committed},
+                           {"failed_episodes", counters.failed},
+                           {"retried_attempts", counters.retried},
+                           {"duplicates_dropped", counters.duplicates}};
+
+  nlohmann::json eval = nlohmann::json::object();
+  nlohmann::json eval_by_policy = nlohmann::json::object();
+  for (const auto& policy : experiment.eval.policies) {
+    for (const auto& scenario : experiment.eval.scenarios) {
+      if (stop) break;
+      log->info("evaluating {} on {}", policy, scenario);
+      nlohmann::json result = RequestEvaluation(
+          participant, id + "-eval", policy, scenario, ScenarioOverrides(experiment, scenario),
+          static_cast<uint32_t>(experiment.eval.episodes),
+          static_cast<uint32_t>(experiment.eval.repeats), core::Mix64(experiment.seed + 1), 3600.0);
+      eval_by_policy[policy][scenario] = result;
+      if (policy == experiment.eval.policies.front()) {
+        nlohmann::json summary = result;
+        summary.erase("trace");
+        eval[scenario] = summary;
+      }
+    }
+  }
+  report["eval"] = eval;
+  report["wall_s"] = wall.Seconds();
+  nlohmann::json stored = report;
+  stored["eval_by_policy"] = eval_by_policy;
+  for (auto& [policy, scenarios] : stored["eval_by_policy"].items()) {
+    for (auto& [scenario, result] : scenarios.items()) result.erase("trace");
+  }
+  run.WriteReport(stored);
+  report["eval_by_policy"] = eval_by_policy;  // with traces, for the plots
+  WriteHumanReport(run, report, curve);
+  return stored;
+}
+
+}  // namespace pursuit::services

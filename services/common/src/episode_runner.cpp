@@ -1,0 +1,148 @@
+#include "pursuit/services/episode_runner.hpp"
+
+#include <set>
+#include <stdexcept>
+
+#include "pursuit/core/clock.hpp"
+#include "pursuit/core/logging.hpp"
+#include "pursuit/services/convert.hpp"
+#include "pursuit/services/topics.hpp"
+
+namespace pursuit::services {
+
+using transport::Purpose;
+
+EpisodeRunner::EpisodeRunner(transport::Participant& participant, const PeerDirectory& peers,
+                             RunnerOptions options)
+    : peers_(peers),
+      options_(std::move(options)),
+      commands_(participant, topics::kEpisodeCommand, Purpose::kControl),
+      observations_(participant, topics::kObservation, Purpose::kControl,
+                    [this](msg::Observation&& m) {
+                      if (m.actor() == options_.actor) events_.Push(std::move(m));
+                    }),
+      actions_(participant, topics::kAction, Purpose::kControl,
+               [this](msg::Action&& m) { events_.Push(std::move(m)); }),
+      rewards_(participant, topics::kReward, Purpose::kControl,
+               [this](msg::Reward&& m) { events_.Push(std::move(m)); }) {}
+
+void EpisodeRunner::RefreshSimulators(coord::EpisodeScheduler& scheduler) {
+  std::set<std::string> live;
+  for (const auto& s : peers_.Live("simulator")) {
+    live.insert(s.service_id());
+    scheduler.AddSimulator(s.service_id(), s.slots());
+  }
+  for (auto it = known_simulators_.begin(); it != known_simulators_.end();) {
+    if (live.count(*it) != 0) {
+      ++it;
+      continue;
+    }
+    for (const auto& lost : scheduler.RemoveSimulator(*it)) {
+      core::Logger("runner")->warn("simulator {} is gone; episode {} attempt {} runs elsewhere",
+                                   *it, lost.spec.episode_id, lost.attempt);
+      lost_attempts_.push_back({lost.spec.episode_id, lost.attempt});
+      ++counters_.retried;
+    }
+    it = known_simulators_.erase(it);
+  }
+  known_simulators_.insert(live.begin(), live.end());
+}
+
+void EpisodeRunner::Dispatch(const coord::Assignment& a) {
+  msg::EpisodeCommand c;
+  c.env_id(a.env_id);
+  c.simulator_id(a.simulator_id);
+  c.slot(a.slot);
+  c.episode_id(a.spec.episode_id);
+  c.attempt(a.attempt);
+  c.seed(a.spec.seed);
+  c.scenario(a.spec.scenario);
+  c.scenario_yaml(a.spec.scenario_yaml);
+  c.behaviour(a.spec.behaviour);
+  c.actor(options_.actor);
+  c.stop(false);
+  commands_.Write(c);
+}
+
+void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
+                        const OnEpisode& on_episode, const std::atomic<bool>& stop) {
+  auto log = core::Logger("runner");
+  coord::EpisodeScheduler scheduler(options_.lease_s);
+  coord::TransitionAssembler assembler;
+  for (const auto& e : episodes) scheduler.Enqueue(e);
+  const double timeout = options_.timeout_s > 0 ? options_.timeout_s : 4.0 * options_.lease_s;
+  double last_progress = core::MonotonicSeconds();
+  std::map<coord::EpisodeKey, uint32_t> env_of;  // open attempt -> env id
+
+  while (!scheduler.Idle() && !stop) {
+    const double now = core::MonotonicSeconds();
+    RefreshSimulators(scheduler);
+    for (const auto& key : lost_attempts_) {
+      assembler.Abandon(key);
+      env_of.erase(key);
+    }
+    lost_attempts_.clear();
+    for (const auto& a : scheduler.Assign(now)) {
+      const coord::EpisodeKey key{a.spec.episode_id, a.attempt};
+      assembler.Expect(key, a.env_id);
+      env_of[key] = a.env_id;
+      Dispatch(a);
+    }
+    for (const auto& a : scheduler.ExpireLeases(now)) {
+      const coord::EpisodeKey key{a.spec.episode_id, a.attempt};
+      log->warn("episode {} attempt {} on {} slot {}: no sample for {:.1f} s, re-running it",
+                key.episode_id, key.attempt, a.simulator_id, a.slot, options_.lease_s);
+      assembler.Abandon(key);
+      env_of.erase(key);
+      ++counters_.retried;
+    }
+
+    auto first = events_.Pop(std::chrono::milliseconds(50));
+    if (!first) {
+      if (core::MonotonicSeconds() - last_progress > timeout) {
+        throw std::runtime_error(
+            "no progress for " + std::to_string(static_cast<int>(timeout)) + " s with " +
+            std::to_string(scheduler.InFlight()) + " episode(s) running on " +
+            std::to_string(scheduler.Slots()) +
+            " simulator slot(s); is every service (simulator, perception, learner) up?");
+      }
+      continue;
+    }
+    std::deque<Event> batch = events_.Drain();
+    batch.push_front(std::move(*first));
+    const double t = core::MonotonicSeconds();
+    last_progress = t;
+    for (auto& e : batch) {
+      std::visit(
+          [&](auto& m) {
+            const coord::EpisodeKey key = KeyOf(m);
+            auto env = env_of.find(key);
+            if (env != env_of.end()) scheduler.Touch(env->second, key, t);
+            using T = std::decay_t<decltype(m)>;
+            if constexpr (std::is_same_v<T, msg::Observation>) {
+              assembler.AddObservation(key, m.step(), FromMsg(m));
+            } else if constexpr (std::is_same_v<T, msg::Action>) {
+              assembler.AddAction(key, m.step(), FromMsg(m));
+            } else {
+              assembler.AddReward(key, m.step(), FromMsg(m));
+            }
+          },
+          e);
+    }
+    for (auto& done : assembler.TakeCompleted()) {
+      scheduler.Finish(done.env_id, done.key);
+      env_of.erase(done.key);
+      if (done.failed) {
+        ++counters_.failed;
+        log->error("episode {} failed: {}", done.key.episode_id, done.failure);
+      } else {
+        ++counters_.committed;
+      }
+      on_episode(std::move(done));
+    }
+  }
+  counters_.duplicates = assembler.Duplicates();
+  counters_.stale = assembler.Stale();
+}
+
+}  // namespace pursuit::services

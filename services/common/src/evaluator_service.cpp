@@ -1,0 +1,147 @@
+#include "pursuit/services/evaluator_service.hpp"
+
+#include "pursuit/core/errors.hpp"
+#include "pursuit/core/logging.hpp"
+#include "pursuit/core/seeding.hpp"
+#include "pursuit/eval/summary.hpp"
+#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/services/experiment.hpp"
+#include "pursuit/services/head_trace.hpp"
+#include "pursuit/services/topics.hpp"
+
+namespace pursuit::services {
+
+using transport::Purpose;
+
+EvaluatorService::EvaluatorService(transport::Participant& participant, EvaluatorOptions options)
+    : id_(options.service_id.empty() ? MakeServiceId("evaluator") : options.service_id),
+      options_(options),
+      peers_(participant),
+      runner_(participant, peers_, RunnerOptions{id_, options.lease_s, 0.0}),
+      actions_out_(participant, topics::kAction, Purpose::kControl),
+      observation_reader_(participant, topics::kObservation, Purpose::kControl,
+                          [this](msg::Observation&& o) {
+                            if (!o.terminal() && o.actor() == id_)
+                              observations_in_.Push(std::move(o));
+                          }),
+      status_(participant, ServiceIdentity{id_, "evaluator", 0}, [this] { return CountersNow(); }) {
+  // Created last: requests may arrive as soon as it exists.
+  replier_ = std::make_unique<
+      transport::Replier<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>>(
+      participant, topics::kEvalService,
+      [this](const msg::EvalRequest& r) { return Handle(r); });
+}
+
+EvaluatorService::~EvaluatorService() {
+  Stop();
+  replier_.reset();
+}
+
+Counters EvaluatorService::CountersNow() const {
+  return {{"requests", static_cast<double>(requests_.load())},
+          {"episodes", static_cast<double>(episodes_.load())},
+          {"actions", static_cast<double>(actions_.load())}};
+}
+
+void EvaluatorService::Run() {
+  core::Logger("evaluator")->info("{} ready", id_);
+  while (!StopRequested()) {
+    auto first = observations_in_.Pop(std::chrono::milliseconds(100));
+    if (!first) continue;
+    std::deque<msg::Observation> batch = observations_in_.Drain();
+    batch.push_front(std::move(*first));
+    std::lock_guard<std::mutex> lock(policy_mutex_);
+    if (!policy_) continue;
+    learn::Matrix input(static_cast<Eigen::Index>(batch.size()), policy_->ObservationSize());
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const auto& f = batch[i].features();
+      for (int j = 0; j < policy_->ObservationSize(); ++j) {
+        input(static_cast<Eigen::Index>(i), j) =
+            j < static_cast<int>(f.size()) ? f[static_cast<size_t>(j)] : 0.0;
+      }
+    }
+    const learn::Matrix out = policy_->Act(input);
+    for (size_t i = 0; i < batch.size(); ++i) {
+      msg::Action a;
+      a.env_id(batch[i].env_id());
+      a.episode_id(batch[i].episode_id());
+      a.attempt(batch[i].attempt());
+      a.step(batch[i].step());
+      a.behaviour(policy_name_);
+      a.frame_publish_ns(batch[i].frame_publish_ns());
+      std::vector<float> values(static_cast<size_t>(out.cols()));
+      for (Eigen::Index j = 0; j < out.cols(); ++j) {
+        values[static_cast<size_t>(j)] = static_cast<float>(out(static_cast<Eigen::Index>(i), j));
+      }
+      a.values(std::move(values));
+      actions_out_.Write(a);
+      ++actions_;
+    }
+  }
+  status_.PublishNow("stopping");
+}
+
+msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
+  auto log = core::Logger("evaluator");
+  ++requests_;
+  msg::EvalReport report;
+  try {
+    if (request.episodes() == 0 || request.repeats() == 0) {
+      throw core::UsageError("episodes and repeats must be at least 1");
+    }
+    const sim::HeadScenarioConfig scenario =
+        BuildHeadScenario(request.scenario(), request.scenario_yaml(), "scenario overrides");
+    {
+      std::lock_guard<std::mutex> lock(policy_mutex_);
+      policy_ = learn::MakePolicy(request.policy(), HeadPolicyOptions(scenario));
+      policy_name_ = request.policy();
+    }
+    log->info("evaluating {} on {}: {} episodes x {} repeats", request.policy(),
+              request.scenario(), request.episodes(), request.repeats());
+    std::vector<coord::EpisodeSpec> specs;
+    std::map<uint64_t, std::pair<uint32_t, uint32_t>> index_of;  // id -> (repeat, episode)
+    for (uint32_t r = 0; r < request.repeats(); ++r) {
+      for (uint32_t e = 0; e < request.episodes(); ++e) {
+        const uint64_t id = next_episode_id_++;
+        // Seeds depend only on the request's seed and the episode's index.
+        specs.push_back({id, core::EpisodeSeed(request.seed(), r * request.episodes() + e),
+                         request.scenario(), request.scenario_yaml(), request.policy()});
+        index_of[id] = {r, e};
+      }
+    }
+    const double dt = 1.0 / scenario.control_hz;
+    std::vector<std::vector<eval::HeadMetrics>> per_repeat(request.repeats());
+    nlohmann::json first_trace;
+    uint64_t failed = 0;
+    runner_.Run(
+        specs,
+        [&](coord::CompletedEpisode&& ep) {
+          ++episodes_;
+          const auto [r, e] = index_of.at(ep.key.episode_id);
+          if (ep.failed) {
+            ++failed;
+            per_repeat[r].push_back(eval::HeadMetrics{});  // counts as unsuccessful
+            return;
+          }
+          const eval::HeadTrace trace = MakeHeadTrace(ep, dt);
+          per_repeat[r].push_back(eval::ComputeHeadMetrics(trace));
+          if (r == 0 && e == 0) first_trace = TraceToJson(trace);
+        },
+        StopFlag());
+    nlohmann::json result = eval::ToJson(eval::SummariseHead(per_repeat));
+    result["scenario"] = request.scenario();
+    result["policy"] = request.policy();
+    result["seed"] = request.seed();
+    result["failed_episodes"] = failed;
+    result["trace"] = first_trace;
+    report.status(0);
+    report.result_json(result.dump());
+  } catch (const std::exception& e) {
+    log->error("eval request {} from {}: {}", request.request_id(), request.client_id(), e.what());
+    report.status(1);
+    report.error(e.what());
+  }
+  return report;
+}
+
+}  // namespace pursuit::services

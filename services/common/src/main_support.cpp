@@ -1,0 +1,68 @@
+#include "pursuit/services/main_support.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "pursuit/core/errors.hpp"
+#include "pursuit/core/logging.hpp"
+
+namespace pursuit::services {
+
+void AddCommonFlags(CLI::App& app, CommonFlags& flags) {
+  if (const char* env = std::getenv("PURSUIT_DOMAIN")) flags.domain = std::atoi(env);
+  app.add_option("--domain", flags.domain, "DDS domain id (default: $PURSUIT_DOMAIN or 0)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--id", flags.id, "service id on the domain (default: <kind>-<host>-<pid>)");
+}
+
+void HandleStopSignals(std::function<void()> on_signal) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set, cb = std::move(on_signal)]() mutable {
+    int sig = 0;
+    while (sigwait(&set, &sig) == 0) cb();
+  }).detach();
+}
+
+int GuardedMain(const std::string& program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const core::UsageError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
+    return 1;
+  }
+}
+
+int RunServiceMain(const std::string& program, const CommonFlags& flags,
+                   const std::function<std::unique_ptr<Service>(transport::Participant&)>& make) {
+  return GuardedMain(program, [&] {
+    core::SetupLogging(flags.log_level);
+    std::atomic<Service*> running{nullptr};
+    std::atomic<bool> stop_early{false};
+    HandleStopSignals([&] {
+      stop_early = true;
+      if (Service* s = running.load()) s->Stop();
+    });
+    transport::Participant participant({flags.domain, program});
+    std::unique_ptr<Service> service = make(participant);
+    running = service.get();
+    if (stop_early) service->Stop();
+    service->Run();
+    running = nullptr;
+    return 0;
+  });
+}
+
+}  // namespace pursuit::services

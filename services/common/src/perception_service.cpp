@@ -1,0 +1,78 @@
+#include "pursuit/services/perception_service.hpp"
+
+#include "pursuit/core/logging.hpp"
+#include "pursuit/services/convert.hpp"
+#include "pursuit/services/topics.hpp"
+
+namespace pursuit::services {
+
+PerceptionService::PerceptionService(transport::Participant& participant,
+                                     PerceptionOptions options)
+    : id_(options.service_id.empty() ? MakeServiceId("perception") : options.service_id),
+      options_(std::move(options)),
+      observations_(participant, topics::kObservation, transport::Purpose::kControl),
+      reader_(participant, topics::kSensorFrame, transport::Purpose::kControl,
+              [this](msg::SensorFrame&& f) { frames_in_.Push(std::move(f)); }),
+      status_(participant, ServiceIdentity{id_, "perception", 0}, [this] { return CountersNow(); }) {}
+
+Counters PerceptionService::CountersNow() const {
+  return {{"frames", static_cast<double>(frames_.load())},
+          {"refused_frames", static_cast<double>(refused_.load())},
+          {"not_visible", static_cast<double>(not_visible_.load())}};
+}
+
+bool PerceptionService::Process(const msg::SensorFrame& frame, msg::Observation& out) {
+  std::string error;
+  const auto image = FrameImage(frame, error);
+  if (!image || frame.proprioception().size() != 2) {
+    if (image) error = "expected 2 proprioception values (joint angle, velocity), got " +
+                       std::to_string(frame.proprioception().size());
+    ++refused_;
+    core::Logger("perception")
+        ->warn("refusing frame of env {} episode {} step {}: {}", frame.env_id(),
+               frame.episode_id(), frame.step(), error);
+    return false;
+  }
+  auto it = envs_.find(frame.env_id());
+  if (it == envs_.end()) {
+    it = envs_.emplace(frame.env_id(), EnvState{~0ULL, 0, perception::HeadFeatureExtractor(
+                                                                options_.features)})
+             .first;
+  }
+  EnvState& env = it->second;
+  if (env.episode_id != frame.episode_id() || env.attempt != frame.attempt() ||
+      frame.step() == 0) {
+    env.episode_id = frame.episode_id();
+    env.attempt = frame.attempt();
+    env.extractor.Reset();
+  }
+  const perception::HeadFeatures f = env.extractor.Process(*image);
+  ++frames_;
+  if (!f.visible) ++not_visible_;
+  out.env_id(frame.env_id());
+  out.episode_id(frame.episode_id());
+  out.attempt(frame.attempt());
+  out.step(frame.step());
+  out.behaviour(frame.behaviour());
+  out.actor(frame.actor());
+  out.frame_publish_ns(frame.publish_ns());
+  out.terminal(frame.terminal());
+  out.visible(f.visible);
+  const auto& p = frame.proprioception();
+  out.features({static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(f.x_px),
+                static_cast<float>(f.dx_pxps), f.visible ? 1.0F : 0.0F});
+  return true;
+}
+
+void PerceptionService::Run() {
+  core::Logger("perception")->info("{} ready", id_);
+  while (!StopRequested()) {
+    auto frame = frames_in_.Pop(std::chrono::milliseconds(100));
+    if (!frame) continue;
+    msg::Observation obs;
+    if (Process(*frame, obs)) observations_.Write(obs);
+  }
+  status_.PublishNow("stopping");
+}
+
+}  // namespace pursuit::services

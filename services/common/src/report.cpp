@@ -1,0 +1,131 @@
+#include "pursuit/services/report.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "pursuit/eval/plot.hpp"
+#include "pursuit/services/head_trace.hpp"
+
+namespace pursuit::services {
+
+namespace {
+
+const std::vector<std::string> kMetricNames{"success_mean",       "success_std",
+                                            "position_bias_px",   "position_std_px",
+                                            "velocity_bias_pxps", "velocity_std_pxps",
+                                            "lag_s",              "settle_s",
+                                            "overshoot_px"};
+
+std::string Num(const nlohmann::json& v) {
+  if (!v.is_number()) return "-";
+  std::ostringstream os;
+  os << std::setprecision(3) << v.get<double>();
+  return os.str();
+}
+
+std::vector<double> Times(size_t n, double dt) {
+  std::vector<double> t(n);
+  for (size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) * dt;
+  return t;
+}
+
+std::vector<double> Degrees(const std::vector<double>& rad) {
+  std::vector<double> out(rad.size());
+  for (size_t i = 0; i < rad.size(); ++i) out[i] = rad[i] * 180.0 / M_PI;
+  return out;
+}
+
+// Three plots per evaluated episode, named <policy>_<scenario>_{error,joint,angles}.png.
+std::vector<std::string> PlotTrace(coord::RunDirectory& run, const std::string& stem,
+                                   const std::string& title, const eval::HeadTrace& tr) {
+  const auto t = Times(tr.x_px.size(), tr.dt);
+  std::vector<std::string> files;
+  const std::string error_png = stem + "_error.png";
+  eval::WritePlotPng(run.File(error_png),
+                     {title + ": target error in the image", "time (s)", "px, px/s /10"},
+                     {{"position x (px)", t, tr.x_px, {200, 60, 20}},
+                      {"velocity dx / 10 (px/s)", t,
+                       [&] {
+                         std::vector<double> v(tr.dx_pxps);
+                         for (auto& x : v) x /= 10.0;
+                         return v;
+                       }(),
+                       {30, 140, 30}}});
+  files.push_back(error_png);
+  const std::string joint_png = stem + "_joint.png";
+  eval::WritePlotPng(run.File(joint_png),
+                     {title + ": joint velocity", "time (s)", "deg/s"},
+                     {{"commanded", t, Degrees(tr.action), {20, 20, 200}},
+                      {"joint velocity", t, Degrees(tr.joint_velocity), {160, 100, 20}}});
+  files.push_back(joint_png);
+  const std::string angles_png = stem + "_angles.png";
+  eval::WritePlotPng(run.File(angles_png), {title + ": pursuit", "time (s)", "deg"},
+                     {{"target bearing", t, Degrees(tr.target_bearing), {20, 20, 200}},
+                      {"camera angle", t, Degrees(tr.joint_angle), {200, 60, 20}}});
+  files.push_back(angles_png);
+  return files;
+}
+
+std::string SafeName(std::string s) {
+  for (auto& c : s) {
+    if (c == '/' || c == ' ') c = '-';
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string FormatEvalTable(const nlohmann::json& eval_by_policy) {
+  std::ostringstream os;
+  os << std::left << std::setw(14) << "policy" << std::setw(13) << "scenario";
+  for (const auto& m : kMetricNames) os << std::setw(12) << m.substr(0, 11);
+  os << "\n";
+  for (const auto& [policy, scenarios] : eval_by_policy.items()) {
+    for (const auto& [scenario, r] : scenarios.items()) {
+      os << std::setw(14) << policy << std::setw(13) << scenario;
+      for (const auto& m : kMetricNames) os << std::setw(12) << (r.contains(m) ? Num(r[m]) : "-");
+      os << "\n";
+    }
+  }
+  return os.str();
+}
+
+void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
+                      const std::vector<std::vector<double>>& curve) {
+  std::ostringstream md;
+  md << "# " << report.value("experiment", "run") << "\n\n";
+  md << "- environment steps: " << report.value("env_steps", 0) << "\n";
+  md << "- episodes: " << report.value("episodes", 0) << "\n";
+  md << "- wall time: " << Num(report.value("wall_s", nlohmann::json())) << " s\n\n";
+  if (!curve.empty()) {
+    std::vector<double> x;
+    std::vector<double> y;
+    for (const auto& row : curve) {
+      x.push_back(row[2]);
+      y.push_back(row[3]);
+    }
+    eval::WritePlotPng(run.File("training_reward.png"),
+                       {"mean episode reward per batch", "environment steps", "reward"},
+                       {{"mean reward", x, y, {200, 60, 20}}});
+    md << "## Training\n\n![training reward](training_reward.png)\n\n";
+  }
+  if (report.contains("eval_by_policy")) {
+    md << "## Evaluation\n\n```\n" << FormatEvalTable(report["eval_by_policy"]) << "```\n\n";
+    for (const auto& [policy, scenarios] : report["eval_by_policy"].items()) {
+      for (const auto& [scenario, r] : scenarios.items()) {
+        if (!r.contains("trace") || r["trace"].is_null()) continue;
+        const std::string title = policy + " on " + scenario;
+        md << "### " << title << " (first episode)\n\n";
+        for (const auto& f :
+             PlotTrace(run, SafeName(policy + "_" + scenario), title, TraceFromJson(r["trace"]))) {
+          md << "![" << f << "](" << f << ")\n";
+        }
+        md << "\n";
+      }
+    }
+  }
+  run.WriteText("report.md", md.str());
+}
+
+}  // namespace pursuit::services

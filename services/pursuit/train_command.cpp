@@ -1,0 +1,71 @@
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "pursuit/coord/run_directory.hpp"
+#include "pursuit/core/logging.hpp"
+#include "pursuit/services/child_process.hpp"
+#include "pursuit/services/coordinator.hpp"
+#include "pursuit/services/experiment.hpp"
+#include "pursuit/services/report.hpp"
+
+namespace pursuit::cli {
+
+int PrivateDomain() { return 100 + static_cast<int>(::getpid() % 100); }
+
+void AddTrainOptions(CLI::App& cmd, TrainArgs& args) {
+  cmd.add_option("experiment", args.experiment, "experiment YAML, e.g. deploy/experiments/head-tpm.yaml")
+      ->required();
+  cmd.add_option("--out", args.out, "run directory (default: runs/<experiment>-<timestamp>)");
+  cmd.add_option("--set", args.sets, "override a YAML key: --set train.episodes=8 (repeatable)");
+  cmd.add_flag("--attach", args.attach,
+               "use the services already on --domain instead of starting them");
+  services::AddCommonFlags(cmd, args.flags);
+  cmd.callback([&cmd, &args] { args.domain_given = cmd.count("--domain") > 0; });
+}
+
+int RunTrain(TrainArgs& args) {
+  return services::GuardedMain("pursuit train", [&] {
+    core::SetupLogging(args.flags.log_level);
+    const services::Experiment experiment = services::LoadExperiment(args.experiment, args.sets);
+    const int domain = args.attach || args.domain_given ? args.flags.domain : PrivateDomain();
+    const std::string out = args.out.empty() ? coord::DefaultRunPath(experiment.name) : args.out;
+    coord::RunDirectory run(out);
+    run.WriteConfig(experiment.effective_yaml);
+
+    std::atomic<bool> stop{false};
+    services::HandleStopSignals([&] {
+      std::fprintf(stderr, "\npursuit train: stopping; what is recorded stays in %s\n",
+                   out.c_str());
+      stop = true;
+    });
+    std::vector<services::ChildProcess> children;
+    if (!args.attach) {
+      services::LocalServices local;
+      local.simulators = experiment.services.simulators;
+      local.slots = experiment.services.slots;
+      local.evaluator = !experiment.eval.scenarios.empty();
+      children = services::StartLocalServices(local, domain, out + "/logs", args.flags.log_level);
+      core::Logger("pursuit")->info("started {} local services on DDS domain {} (logs in {}/logs)",
+                                    children.size(), domain, out);
+    }
+    transport::Participant participant({domain, "pursuit-coordinator"});
+    const nlohmann::json report = services::RunTraining(
+        participant, experiment, run, services::CoordinatorOptions{args.flags.id, true}, stop);
+    if (report.contains("eval_by_policy")) {
+      std::printf("%s", services::FormatEvalTable(report["eval_by_policy"]).c_str());
+    }
+    std::printf("%llu env steps, %llu episodes in %.1f s\n",
+                static_cast<unsigned long long>(report["env_steps"].get<uint64_t>()),
+                static_cast<unsigned long long>(report["episodes"].get<uint64_t>()),
+                report["wall_s"].get<double>());
+    std::printf("run directory: %s\n", out.c_str());
+    for (auto& c : children) c.Stop();
+    return stop ? 130 : 0;
+  });
+}
+
+}  // namespace pursuit::cli

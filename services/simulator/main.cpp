@@ -1,0 +1,16 @@
+// pursuit-simulator: ODE worlds serving SensorFrame/Reward for Action, `--slots` envs at once.
+#include "pursuit/services/main_support.hpp"
+#include "pursuit/services/simulator_service.hpp"
+
+int main(int argc, char** argv) {
+  using namespace pursuit::services;
+  CLI::App app{"pursuit-simulator: runs robot worlds (ODE) for the episodes a coordinator sends"};
+  CommonFlags flags;
+  AddCommonFlags(app, flags);
+  int slots = 2;
+  app.add_option("--slots", slots, "environments run in parallel")->check(CLI::Range(1, 256));
+  CLI11_PARSE(app, argc, argv);
+  return RunServiceMain("pursuit-simulator", flags, [&](pursuit::transport::Participant& p) {
+    return std::make_unique<SimulatorService>(p, SimulatorOptions{flags.id, slots});
+  });
+}

@@ -1,0 +1,5 @@
+foreach(lib core sim perception learn eval coord)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt")
+    add_subdirectory(${lib})
+  endif()
+endforeach()

@@ -1,0 +1,3 @@
+pursuit_add_gtest(pursuit_coord_tests LABEL unit
+  SOURCES episode_scheduler_test.cpp transition_assembler_test.cpp run_directory_test.cpp
+  LIBS pursuit::coord)
