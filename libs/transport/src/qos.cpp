@@ -21,9 +21,9 @@ void Apply(Purpose purpose, Qos& qos) {
       break;
     case Purpose::kExperience:
       qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
-      qos.resource_limits().max_samples = 4096;
-      qos.resource_limits().max_instances = 64;
-      qos.resource_limits().max_samples_per_instance = 4096;
+      qos.resource_limits().max_samples = 8192;
+      qos.resource_limits().max_instances = 4;
+      qos.resource_limits().max_samples_per_instance = 2048;
       break;
     case Purpose::kLatched:
       qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;

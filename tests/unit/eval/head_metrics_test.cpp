@@ -93,7 +93,7 @@ TEST(HeadMetrics, LagOfSwingingTarget) {
 // Two jumps with hand-made error responses.
 HeadTrace StepResponse() {
   HeadTrace t = StaticTrace(50);
-  for (size_t i = 10; i < 30; ++i) t.target_bearing[i] = 0.1;
+  for (size_t i = 10; i < 30; ++i) t.target_bearing[i] = 0.25;
   for (size_t i = 30; i < 50; ++i) t.target_bearing[i] = 0.0;
   // Jump 1 at step 10: 40, 20, 5, -6 (overshoot 6), then -2, 1, 0.5 settle from step 14.
   const double r1[] = {40.0, 20.0, 5.0, -6.0, -2.0, 1.0, 0.5};

@@ -43,13 +43,13 @@ TEST(HeadEnv, GroundTruthNames) {
 }
 
 TEST(HeadEnv, HandTargetJumpsAfterHoldTime) {
-  HeadEnv env(QuietStatic());  // bearings -14, 9, ... held 2.5 s each, in order
+  HeadEnv env(QuietStatic());  // bearings -10, 8, -4, ... held 2.5 s each, in order
   const double hold_steps = 2.5 * 15.0;  // 37.5
   for (int k = 1; k <= 80; ++k) {
     Step(env, 0.0);
     const double t = env.Reading().time_s;
     EXPECT_NEAR(t, k / 15.0, 1e-12);
-    const double expected = k < hold_steps ? -14.0 : (k < 2 * hold_steps ? 9.0 : -5.0);
+    const double expected = k < hold_steps ? -10.0 : (k < 2 * hold_steps ? 8.0 : -4.0);
     EXPECT_NEAR(Truth(env, "target_bearing_rad"), expected * kDeg, 1e-12) << "step " << k;
   }
 }
@@ -68,7 +68,7 @@ TEST(HeadEnv, HandTargetOrderIsShuffledPerSeed) {
     }
     std::vector<long> sorted = order;
     std::sort(sorted.begin(), sorted.end());
-    EXPECT_EQ(sorted, (std::vector<long>{-14, -10, -5, 4, 9, 15}));  // a permutation
+    EXPECT_EQ(sorted, (std::vector<long>{-10, -8, -4, 3, 8, 10}));  // a permutation
     orders.insert(order);
   }
   EXPECT_GT(orders.size(), 1U);

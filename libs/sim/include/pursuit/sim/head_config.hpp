@@ -46,7 +46,8 @@ struct PendulumConfig {
 // A hand-held target that jumps between positions and holds each for hold_s.
 struct HandTargetConfig {
   double distance_m = 0.64;
-  std::vector<double> bearings_deg{-14.0, 9.0, -5.0, 15.0, -10.0, 4.0};  // candidate positions
+  std::vector<double> bearings_deg{-10.0, 8.0, -4.0, 10.0, -8.0, 3.0};  // positions; any jump
+                                                                     // stays inside the view
   bool shuffle = true;       // visit the bearings in a random order per episode
   double hold_s = 2.5;       // time at each position
   double height_m = 0.0;     // y of the target
@@ -75,7 +76,7 @@ struct HeadScenarioConfig {
   double control_hz = 15.0;
   int physics_substeps = 8;     // ODE steps per control step
   double episode_s = 12.0;      // episode length (truncation)
-  double target_radius_m = 0.022;  // radius of the bullseye target
+  double target_radius_m = 0.03;  // bullseye radius: 16 px wide at 0.64 m, the size of perception's template
   HeadCameraConfig camera;
   HeadJointConfig joint;
   PendulumConfig pendulum;
