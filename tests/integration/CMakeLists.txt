@@ -1,3 +1,16 @@
+# Integration tests: real services talking DDS, each test on its own domain id.
 pursuit_add_gtest(pursuit_in_process_tests LABEL integration
   SOURCES in_process_pipeline_test.cpp
   LIBS pursuit::services)
+
+set(cli_tests cli_train_test cli_bad_input_test services_test transport_test)
+foreach(t IN LISTS cli_tests)
+  pursuit_add_gtest(pursuit_${t} LABEL integration TIMEOUT 300
+    SOURCES ${t}.cpp
+    LIBS pursuit::services)
+  target_compile_definitions(pursuit_${t} PRIVATE
+    PURSUIT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+    PURSUIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The tests run the real binaries.
+  add_dependencies(pursuit_${t} pursuit)
+endforeach()

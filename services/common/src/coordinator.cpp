@@ -23,10 +23,14 @@ namespace pursuit::services {
 namespace {
 constexpr size_t kTransitionsPerExperience = 256;  // keeps samples well under 64 KiB
 
-double LearnerTransitionsReceived(const PeerDirectory& peers) {
+double SumOverLearners(const PeerDirectory& peers, const std::string& counter) {
   double total = 0.0;
-  for (const auto& s : peers.Live("learner")) total += CounterValue(s, "transitions_received", 0);
+  for (const auto& s : peers.Live("learner")) total += CounterValue(s, counter, 0);
   return total;
+}
+
+double LearnerTransitionsReceived(const PeerDirectory& peers) {
+  return SumOverLearners(peers, "transitions_received");
 }
 }  // namespace
 
@@ -194,6 +198,8 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   const auto& counters = runner.Counters();
   report["transitions"] = {{"published", published.load()},
                            {"received_by_learners", LearnerTransitionsReceived(peers)},
+                           {"duplicates_at_learners",
+                            SumOverLearners(peers, "duplicate_transitions")},
                            {"learners", learners},
                            {"committed_episodes", counters.committed},
                            {"failed_episodes", counters.failed},

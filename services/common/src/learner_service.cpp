@@ -27,6 +27,13 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
                           }),
       experience_reader_(participant, topics::kExperience, Purpose::kExperience,
                          [this](msg::Experience&& e) {
+                           std::lock_guard<std::mutex> lock(seen_mutex_);
+                           for (const auto& t : e.transitions()) {
+                             if (!seen_transitions_.emplace(t.episode_id(), t.attempt(), t.step())
+                                      .second) {
+                               ++duplicate_transitions_;
+                             }
+                           }
                            transitions_ += e.transitions().size();
                            ++experience_batches_;
                          }),
@@ -42,7 +49,8 @@ Counters LearnerService::CountersNow() const {
   return {{"actions", static_cast<double>(actions_.load())},
           {"batches", static_cast<double>(batches_.load())},
           {"transitions_received", static_cast<double>(transitions_.load())},
-          {"experience_batches", static_cast<double>(experience_batches_.load())}};
+          {"experience_batches", static_cast<double>(experience_batches_.load())},
+          {"duplicate_transitions", static_cast<double>(duplicate_transitions_.load())}};
 }
 
 learn::Policy& LearnerService::PolicyFor(const std::string& behaviour,

@@ -7,6 +7,8 @@
 
 #include <atomic>
 #include <map>
+#include <mutex>
+#include <tuple>
 #include <memory>
 #include <set>
 #include <string>
@@ -50,6 +52,10 @@ class LearnerService final : public Service {
   std::atomic<uint64_t> batches_{0};
   std::atomic<uint64_t> transitions_{0};
   std::atomic<uint64_t> experience_batches_{0};
+  std::atomic<uint64_t> duplicate_transitions_{0};
+  // (episode, attempt, step) of every transition received: a second copy is counted, not used.
+  std::set<std::tuple<uint64_t, uint32_t, uint32_t>> seen_transitions_;
+  std::mutex seen_mutex_;
   transport::Writer<msg::ActionPubSubType> actions_out_;
   transport::Reader<msg::EpisodeCommandPubSubType> command_reader_;
   transport::Reader<msg::ObservationPubSubType> observation_reader_;

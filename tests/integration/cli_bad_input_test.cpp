@@ -1,0 +1,92 @@
+// Bad input through the CLI: each gets a clear message (file, line, key, accepted values) and a
+// non-zero exit, before any service starts.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace pursuit::testing {
+namespace {
+
+CommandResult Train(const std::string& yaml_path, const std::string& extra = "") {
+  return RunCommand(Bin("pursuit") + " train " + yaml_path + " --out " + FreshDir("bad-run") +
+                    " --domain 143 " + extra);
+}
+
+TEST(CliBadInput, MissingExperimentFileNamesIt) {
+  const auto r = Train("/nonexistent/exp.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("/nonexistent/exp.yaml: cannot open"), std::string::npos) << r.output;
+}
+
+TEST(CliBadInput, MalformedYamlNamesFileAndLine) {
+  const auto path = WriteFile(FreshDir("yaml") + "/bad.yaml", "name: x\ntrain: {episodes: [1\n");
+  const auto r = Train(path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(path + ":"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("malformed YAML"), std::string::npos) << r.output;
+}
+
+TEST(CliBadInput, EveryBadKeyIsReportedAtOnce) {
+  const auto path = WriteFile(FreshDir("keys") + "/bad.yaml",
+                              "name: x\n"
+                              "train:\n"
+                              "  scenario: head/nope\n"
+                              "  behaviour: pid\n"
+                              "  episodes: -3\n"
+                              "services: {slots: many}\n");
+  const auto r = Train(path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(path + ":3: train.scenario: unknown scenario 'head/nope'; known "
+                                 "scenarios: head/static, head/swing"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(path + ":4: train.behaviour: unknown policy 'pid'; known policies: "
+                                 "proportional, tpm"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(path + ":5: train.episodes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(path + ":6: services.slots: expected an integer"), std::string::npos)
+      << r.output;
+}
+
+TEST(CliBadInput, BadOverrideIsRejected) {
+  const auto r = Train(SourceDir() + "/deploy/experiments/head-tpm.yaml",
+                       "--set scenarios.head/swing.pendulum.length_m=-1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("scenarios.head/swing.pendulum.length_m"), std::string::npos)
+      << r.output;
+}
+
+TEST(CliBadInput, EvalUnknownScenarioAndPolicyListTheKnownOnes) {
+  auto r = RunCommand(Bin("pursuit") + " eval --policy tpm --scenario head/nope --domain 143");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("known scenarios: head/static, head/swing"), std::string::npos)
+      << r.output;
+  r = RunCommand(Bin("pursuit") + " eval --policy pid --scenario head/swing --domain 143");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("known policies: proportional, tpm"), std::string::npos) << r.output;
+}
+
+TEST(CliBadInput, ExistingRunDirectoryIsNeverOverwritten) {
+  const std::string out = FreshDir("existing");
+  WriteFile(out + "/report.json", "{}");
+  const auto r = RunCommand(Bin("pursuit") + " train " + SourceDir() +
+                            "/deploy/experiments/head-tpm.yaml --out " + out + " --domain 143");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("not empty"), std::string::npos) << r.output;
+  EXPECT_EQ(ReadJson(out + "/report.json"), nlohmann::json::object());
+}
+
+TEST(CliBadInput, EveryCommandHasHelp) {
+  for (const std::string cmd : {"pursuit --help", "pursuit train --help", "pursuit eval --help",
+                                "pursuit status --help", "pursuit-simulator --help",
+                                "pursuit-perception --help", "pursuit-learner --help",
+                                "pursuit-evaluator --help", "pursuit-coordinator --help"}) {
+    const auto r = RunCommand(Bin("") + cmd);
+    EXPECT_EQ(r.exit_code, 0) << cmd << "\n" << r.output;
+    EXPECT_NE(r.output.find("--"), std::string::npos) << cmd;
+  }
+}
+
+}  // namespace
+}  // namespace pursuit::testing

@@ -1,0 +1,209 @@
+// Services hosted in one process, talking real DDS on private domains; and service processes
+// started from their binaries. Bad input at the service level: NaN, infinite or wrongly sized
+// actions, oversize or malformed frames, and peers built from another schema.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <thread>
+
+#include "pursuit/core/clock.hpp"
+#include "pursuit/msg/controlPubSubTypes.h"
+#include "pursuit/services/child_process.hpp"
+#include "pursuit/services/coordinator.hpp"
+#include "pursuit/services/episode_runner.hpp"
+#include "pursuit/services/learner_service.hpp"
+#include "pursuit/services/perception_service.hpp"
+#include "pursuit/services/simulator_service.hpp"
+#include "pursuit/services/topics.hpp"
+#include "test_support.hpp"
+
+namespace pursuit::services {
+namespace {
+
+using testing::Bin;
+
+// Runs a service's Run() on its own thread for the lifetime of this object.
+class Hosted {
+ public:
+  explicit Hosted(std::unique_ptr<Service> service)
+      : service_(std::move(service)), thread_([this] { service_->Run(); }) {}
+  ~Hosted() {
+    service_->Stop();
+    thread_.join();
+  }
+
+ private:
+  std::unique_ptr<Service> service_;
+  std::thread thread_;
+};
+
+// Answers observations addressed to "bad-actor" with a fixed, invalid action.
+class BadActor {
+ public:
+  BadActor(transport::Participant& p, std::vector<float> values)
+      : values_(std::move(values)),
+        writer_(p, topics::kAction, transport::Purpose::kControl),
+        reader_(p, topics::kObservation, transport::Purpose::kControl,
+                [this](msg::Observation&& o) {
+                  if (o.actor() != "bad-actor" || o.terminal()) return;
+                  msg::Action a;
+                  a.env_id(o.env_id());
+                  a.episode_id(o.episode_id());
+                  a.attempt(o.attempt());
+                  a.step(o.step());
+                  a.values(values_);
+                  writer_.Write(a);
+                }) {}
+
+ private:
+  std::vector<float> values_;
+  transport::Writer<msg::ActionPubSubType> writer_;
+  transport::Reader<msg::ObservationPubSubType> reader_;
+};
+
+double WaitForCounter(const PeerDirectory& peers, const std::string& kind,
+                      const std::string& counter, double at_least) {
+  const double until = core::MonotonicSeconds() + 5.0;
+  double value = -1.0;
+  while (core::MonotonicSeconds() < until) {
+    for (const auto& s : peers.Live(kind)) value = CounterValue(s, counter, -1.0);
+    if (value >= at_least) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return value;
+}
+
+coord::EpisodeSpec ShortEpisode(uint64_t id) {
+  return {id, 1000 + id, "head/static", "episode_s: 1.0", "tpm"};
+}
+
+std::vector<coord::CompletedEpisode> RunEpisodes(transport::Participant& p,
+                                                 const PeerDirectory& peers,
+                                                 const std::string& actor,
+                                                 std::vector<coord::EpisodeSpec> specs) {
+  EpisodeRunner runner(p, peers, RunnerOptions{actor, 5.0, 20.0});
+  std::vector<coord::CompletedEpisode> done;
+  const std::atomic<bool> stop{false};
+  runner.Run(specs, [&](coord::CompletedEpisode&& e) { done.push_back(std::move(e)); }, stop);
+  return done;
+}
+
+TEST(Services, InvalidActionsAreRejectedCountedAndTheSimulatorKeepsRunning) {
+  transport::Participant p({151, "services-test"});
+  PeerDirectory peers(p);
+  Hosted sim(std::make_unique<SimulatorService>(p, SimulatorOptions{"sim-test", 1}));
+  Hosted perception(std::make_unique<PerceptionService>(p, PerceptionOptions{}));
+  WaitForServices(peers, {"simulator", "perception"}, 10.0);
+
+  for (const auto& [values, expected] :
+       std::vector<std::pair<std::vector<float>, std::string>>{
+           {{std::nanf("")}, "NaN/inf"},
+           {{INFINITY}, "NaN/inf"},
+           {{0.1F, 0.2F}, "got 2"}}) {
+    BadActor bad(p, values);
+    const auto done = RunEpisodes(p, peers, "bad-actor", {ShortEpisode(1)});
+    ASSERT_EQ(done.size(), 1U);
+    EXPECT_TRUE(done[0].failed);
+    EXPECT_NE(done[0].failure.find(expected), std::string::npos) << done[0].failure;
+    EXPECT_TRUE(done[0].transitions.empty());  // nothing of a failed episode is committed
+  }
+  EXPECT_EQ(WaitForCounter(peers, "simulator", "rejected_actions", 3), 3);
+
+  // The same simulator then runs a normal episode to the end.
+  Hosted learner(std::make_unique<LearnerService>(p, LearnerOptions{}));
+  WaitForServices(peers, {"learner"}, 10.0);
+  const auto done = RunEpisodes(p, peers, topics::kLearnerActor, {ShortEpisode(2)});
+  ASSERT_EQ(done.size(), 1U);
+  EXPECT_FALSE(done[0].failed);
+  EXPECT_EQ(done[0].transitions.size(), 15U);  // 1 s at 15 Hz
+}
+
+TEST(Services, OversizeAndMalformedFramesAreRefused) {
+  transport::Participant p({152, "frames-test"});
+  PeerDirectory peers(p);
+  Hosted perception(std::make_unique<PerceptionService>(p, PerceptionOptions{}));
+  std::atomic<int> observations{0};
+  transport::Reader<msg::ObservationPubSubType> obs(
+      p, topics::kObservation, transport::Purpose::kControl,
+      [&](msg::Observation&&) { ++observations; });
+  transport::Writer<msg::SensorFramePubSubType> frames(p, topics::kSensorFrame,
+                                                       transport::Purpose::kControl);
+  WaitForServices(peers, {"perception"}, 10.0);
+  while (frames.MatchedReaders() < 1) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+
+  msg::SensorFrame oversize;
+  oversize.env_id(9);
+  oversize.encoding("mono8");
+  oversize.width(5000);
+  oversize.height(2);
+  oversize.data(std::vector<uint8_t>(10000, 0));
+  oversize.proprioception({0.0, 0.0});
+  frames.Write(oversize);
+  msg::SensorFrame short_data = oversize;
+  short_data.width(160);
+  short_data.height(120);
+  short_data.data(std::vector<uint8_t>(100, 0));
+  frames.Write(short_data);
+  msg::SensorFrame wrong_encoding = short_data;
+  wrong_encoding.encoding("rgb8");
+  wrong_encoding.data(std::vector<uint8_t>(160 * 120, 0));
+  frames.Write(wrong_encoding);
+
+  EXPECT_EQ(WaitForCounter(peers, "perception", "refused_frames", 3), 3);
+  EXPECT_EQ(observations.load(), 0);
+
+  // A well-formed frame still gets its observation.
+  msg::SensorFrame good = wrong_encoding;
+  good.encoding("mono8");
+  frames.Write(good);
+  const double until = core::MonotonicSeconds() + 5.0;
+  while (observations.load() == 0 && core::MonotonicSeconds() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(observations.load(), 1);
+}
+
+TEST(Services, PeersWithAnotherSchemaAreRefused) {
+  const std::string log = testing::FreshDir("schema") + ".log";
+  ::setenv("PURSUIT_SCHEMA_HASH_OVERRIDE", "0123456789abcdef", 1);
+  ChildProcess impostor({Bin("pursuit-simulator"), "--domain", "153", "--slots", "1"}, log);
+  ::unsetenv("PURSUIT_SCHEMA_HASH_OVERRIDE");
+
+  transport::Participant p({153, "schema-test"});
+  PeerDirectory peers(p);
+  try {
+    WaitForServices(peers, {"simulator"}, 4.0);
+    FAIL() << "a simulator with another schema was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("mismatched message schema"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(peers.Refused(), 1U);
+  const auto status = testing::RunCommand(Bin("pursuit") + " status --domain 153 --wait 1.5");
+  EXPECT_EQ(status.exit_code, 0);
+  EXPECT_NE(status.output.find("SCHEMA MISMATCH (hash 0123456789abcdef)"), std::string::npos)
+      << status.output;
+}
+
+TEST(Services, StatusListsLiveServiceProcesses) {
+  const std::string dir = testing::FreshDir("status");
+  std::filesystem::create_directories(dir);
+  ChildProcess sim({Bin("pursuit-simulator"), "--domain", "154", "--slots", "3"},
+                   dir + "/sim.log");
+  ChildProcess learner({Bin("pursuit-learner"), "--domain", "154"}, dir + "/learner.log");
+  const auto r = testing::RunCommand(Bin("pursuit") + " status --domain 154 --json --wait 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto json = nlohmann::json::parse(r.output.substr(r.output.find('[')));
+  std::map<std::string, nlohmann::json> by_kind;
+  for (const auto& s : json) by_kind[s["kind"]] = s;
+  ASSERT_EQ(by_kind.count("simulator"), 1U) << r.output;
+  ASSERT_EQ(by_kind.count("learner"), 1U) << r.output;
+  EXPECT_EQ(by_kind["simulator"]["slots"], 3);
+  EXPECT_EQ(by_kind["simulator"]["pid"], sim.Pid());
+  EXPECT_TRUE(by_kind["simulator"]["counters"].contains("latency_p99_us"));
+  EXPECT_TRUE(by_kind["learner"]["schema_ok"]);
+}
+
+}  // namespace
+}  // namespace pursuit::services
