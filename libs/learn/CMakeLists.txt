@@ -1,6 +1,6 @@
-add_library(pursuit_learn
-  src/policy_registry.cpp
-  src/head_controllers.cpp)
+# Sources are globbed so that several people can add learners side by side without editing this.
+file(GLOB learn_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+add_library(pursuit_learn ${learn_sources})
 add_library(pursuit::learn ALIAS pursuit_learn)
 target_include_directories(pursuit_learn PUBLIC include)
 target_link_libraries(pursuit_learn
