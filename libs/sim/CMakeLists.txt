@@ -8,7 +8,13 @@ add_library(pursuit_sim
   src/board_texture.cpp
   src/head_camera.cpp
   src/head_scenario.cpp
-  src/head_env.cpp)
+  src/head_env.cpp
+  src/snake_config.cpp
+  src/snake_gait.cpp
+  src/snake_track.cpp
+  src/snake_world.cpp
+  src/snake_camera.cpp
+  src/snake_env.cpp)
 add_library(pursuit::sim ALIAS pursuit_sim)
 target_include_directories(pursuit_sim PUBLIC include)
 target_link_libraries(pursuit_sim

@@ -15,15 +15,10 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
     : id_(options.service_id.empty() ? MakeServiceId("learner") : options.service_id),
       actions_out_(participant, topics::kAction, Purpose::kControl),
       command_reader_(participant, topics::kEpisodeCommand, Purpose::kControl,
-                      [this](msg::EpisodeCommand&& c) {
-                        if (c.actor() == topics::kLearnerActor && behaviours_.count(c.behaviour()))
-                          events_.Push(std::move(c));
-                      }),
+                      [this](msg::EpisodeCommand&& c) { OnCommand(std::move(c)); }),
       observation_reader_(participant, topics::kObservation, Purpose::kControl,
-                          [this](msg::Observation&& o) {
-                            if (!o.terminal() && o.actor() == topics::kLearnerActor &&
-                                behaviours_.count(o.behaviour()))
-                              events_.Push(std::move(o));
+                          [this](std::vector<msg::Observation>&& batch) {
+                            OnObservations(std::move(batch));
                           }),
       experience_reader_(participant, topics::kExperience, Purpose::kExperience,
                          [this](msg::Experience&& e) {
@@ -118,28 +113,51 @@ void LearnerService::ActOn(std::vector<msg::Observation>& batch) {
       ++actions_;
     }
   }
+  // Observations whose command has not arrived yet wait for it (bounded: stale ones of other
+  // runs must not pile up).
+  constexpr size_t kMaxWaiting = 4096;
+  if (still_waiting.size() > kMaxWaiting) {
+    still_waiting.erase(still_waiting.begin(),
+                        still_waiting.end() - static_cast<ptrdiff_t>(kMaxWaiting));
+  }
   waiting_ = std::move(still_waiting);
+}
+
+void LearnerService::OnCommand(msg::EpisodeCommand&& command) {
+  if (command.actor() != topics::kLearnerActor || behaviours_.count(command.behaviour()) == 0) {
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  commands_[command.env_id()] = std::move(command);
+  if (!waiting_.empty()) {
+    std::vector<msg::Observation> batch = std::move(waiting_);
+    waiting_.clear();
+    ActOn(batch);
+  }
+}
+
+void LearnerService::OnObservations(std::vector<msg::Observation>&& batch) {
+  std::vector<msg::Observation> mine;
+  mine.reserve(batch.size());
+  for (auto& o : batch) {
+    if (!o.terminal() && o.actor() == topics::kLearnerActor && behaviours_.count(o.behaviour())) {
+      mine.push_back(std::move(o));
+    }
+  }
+  if (mine.empty()) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto& o : waiting_) mine.push_back(std::move(o));
+  waiting_.clear();
+  try {
+    ActOn(mine);
+  } catch (const std::exception& e) {  // never across the DDS callback
+    core::Logger("learner")->error("acting failed: {}", e.what());
+  }
 }
 
 void LearnerService::Run() {
   core::Logger("learner")->info("{} hosting {} behaviour(s)", id_, behaviours_.size());
-  while (!StopRequested()) {
-    auto first = events_.Pop(std::chrono::milliseconds(100));
-    if (!first) continue;
-    // Everything that arrived together is one batch.
-    std::deque<Event> events = events_.Drain();
-    events.push_front(std::move(*first));
-    std::vector<msg::Observation> batch = std::move(waiting_);
-    waiting_.clear();
-    for (auto& e : events) {
-      if (auto* c = std::get_if<msg::EpisodeCommand>(&e)) {
-        commands_[c->env_id()] = std::move(*c);
-      } else {
-        batch.push_back(std::move(std::get<msg::Observation>(e)));
-      }
-    }
-    ActOn(batch);
-  }
+  WaitForStop();
   status_.PublishNow("stopping");
 }
 

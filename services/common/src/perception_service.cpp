@@ -12,7 +12,7 @@ PerceptionService::PerceptionService(transport::Participant& participant,
       options_(std::move(options)),
       observations_(participant, topics::kObservation, transport::Purpose::kControl),
       reader_(participant, topics::kSensorFrame, transport::Purpose::kControl,
-              [this](msg::SensorFrame&& f) { frames_in_.Push(std::move(f)); }),
+              [this](std::vector<msg::SensorFrame>&& f) { OnFrames(std::move(f)); }),
       status_(participant, ServiceIdentity{id_, "perception", 0}, [this] { return CountersNow(); }) {}
 
 Counters PerceptionService::CountersNow() const {
@@ -64,14 +64,22 @@ bool PerceptionService::Process(const msg::SensorFrame& frame, msg::Observation&
   return true;
 }
 
+void PerceptionService::OnFrames(std::vector<msg::SensorFrame>&& frames) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& frame : frames) {
+    try {
+      msg::Observation obs;
+      if (Process(frame, obs)) observations_.Write(obs);
+    } catch (const std::exception& e) {  // never across the DDS callback
+      ++refused_;
+      core::Logger("perception")->error("frame of env {}: {}", frame.env_id(), e.what());
+    }
+  }
+}
+
 void PerceptionService::Run() {
   core::Logger("perception")->info("{} ready", id_);
-  while (!StopRequested()) {
-    auto frame = frames_in_.Pop(std::chrono::milliseconds(100));
-    if (!frame) continue;
-    msg::Observation obs;
-    if (Process(*frame, obs)) observations_.Write(obs);
-  }
+  WaitForStop();
   status_.PublishNow("stopping");
 }
 

@@ -21,7 +21,9 @@ SimulatorService::SimulatorService(transport::Participant& participant, Simulato
       rewards_(participant, topics::kReward, Purpose::kControl),
       commands_(participant, topics::kEpisodeCommand, Purpose::kControl,
                 [this](msg::EpisodeCommand&& c) {
-                  if (c.simulator_id() == id_) events_.Push(std::move(c));
+                  if (c.simulator_id() != id_) return;
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  OnCommand(c);
                 }),
       actions_(participant, topics::kAction, Purpose::kControl,
                [this](msg::Action&& a) {
@@ -30,7 +32,12 @@ SimulatorService::SimulatorService(transport::Participant& participant, Simulato
                    latency_.Add(static_cast<double>(core::MonotonicNanos() - a.frame_publish_ns()) /
                                 1e3);
                  }
-                 events_.Push(std::move(a));
+                 std::lock_guard<std::mutex> lock(mutex_);
+                 try {
+                   OnAction(a);
+                 } catch (const std::exception& e) {  // never across the DDS callback
+                   core::Logger("simulator")->error("action for env {}: {}", a.env_id(), e.what());
+                 }
                }),
       status_(participant, ServiceIdentity{id_, "simulator", static_cast<uint32_t>(options.slots)},
               [this] { return CountersNow(); }) {}
@@ -48,15 +55,7 @@ Counters SimulatorService::CountersNow() const {
 void SimulatorService::Run() {
   auto log = core::Logger("simulator");
   log->info("{} serving {} slots", id_, options_.slots);
-  while (!StopRequested()) {
-    auto event = events_.Pop(std::chrono::milliseconds(100));
-    if (!event) continue;
-    if (auto* c = std::get_if<msg::EpisodeCommand>(&*event)) {
-      OnCommand(*c);
-    } else {
-      OnAction(std::get<msg::Action>(*event));
-    }
-  }
+  WaitForStop();
   status_.PublishNow("stopping");
 }
 

@@ -75,7 +75,8 @@ TEST(PolicyRegistry, UnknownNameListsKnownPolicies) {
     MakePolicy("pid", {});
     FAIL();
   } catch (const core::UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("proportional, tpm"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("proportional, tpm, wfnn"), std::string::npos)
+        << e.what();
   }
 }
 

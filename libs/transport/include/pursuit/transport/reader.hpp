@@ -10,6 +10,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pursuit/transport/participant.hpp"
 #include "pursuit/transport/qos.hpp"
@@ -21,15 +22,21 @@ class Reader {
  public:
   using Sample = typename PubSubT::type;
   using Callback = std::function<void(Sample&&)>;
+  // Receives every sample that was available at once: the natural batch for batched work.
+  using BatchCallback = std::function<void(std::vector<Sample>&&)>;
   // Called with the number of writers still alive when a matched writer loses liveliness.
   using LivelinessCallback = std::function<void(int alive_writers)>;
 
   Reader(Participant& participant, const std::string& topic, Purpose purpose, Callback callback,
          LivelinessCallback on_liveliness = nullptr)
-      : participant_(participant), listener_(std::move(callback), std::move(on_liveliness)) {
-    auto* t = participant.template TopicFor<PubSubT>(topic);
-    reader_ = participant.Subscriber()->create_datareader(t, ReaderQos(purpose), &listener_);
-    if (reader_ == nullptr) throw std::runtime_error("cannot create DDS reader for " + topic);
+      : participant_(participant),
+        listener_(std::move(callback), nullptr, std::move(on_liveliness)) {
+    Create(topic, purpose);
+  }
+  Reader(Participant& participant, const std::string& topic, Purpose purpose,
+         BatchCallback callback)
+      : participant_(participant), listener_(nullptr, std::move(callback), nullptr) {
+    Create(topic, purpose);
   }
   ~Reader() {
     reader_->set_listener(nullptr);
@@ -41,17 +48,31 @@ class Reader {
   int MatchedWriters() const { return listener_.matched.load(); }
 
  private:
+  void Create(const std::string& topic, Purpose purpose) {
+    auto* t = participant_.template TopicFor<PubSubT>(topic);
+    reader_ = participant_.Subscriber()->create_datareader(t, ReaderQos(purpose), &listener_);
+    if (reader_ == nullptr) throw std::runtime_error("cannot create DDS reader for " + topic);
+  }
+
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
-    Listener(Callback cb, LivelinessCallback lcb)
-        : callback(std::move(cb)), on_liveliness(std::move(lcb)) {}
+    Listener(Callback cb, BatchCallback bcb, LivelinessCallback lcb)
+        : callback(std::move(cb)), batch_callback(std::move(bcb)), on_liveliness(std::move(lcb)) {}
 
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
       eprosima::fastdds::dds::SampleInfo info;
       Sample sample;
+      std::vector<Sample> batch;
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) callback(std::move(sample));
+        if (info.valid_data) {
+          if (batch_callback) {
+            batch.push_back(std::move(sample));
+          } else {
+            callback(std::move(sample));
+          }
+        }
         sample = Sample();
       }
+      if (batch_callback && !batch.empty()) batch_callback(std::move(batch));
     }
     void on_subscription_matched(eprosima::fastdds::dds::DataReader* /*reader*/,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& info)
@@ -65,6 +86,7 @@ class Reader {
     }
 
     Callback callback;
+    BatchCallback batch_callback;
     LivelinessCallback on_liveliness;
     std::atomic<int> matched{0};
   };

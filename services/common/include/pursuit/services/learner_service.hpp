@@ -3,7 +3,8 @@
 // Observation addressed to the "learner" actor whose behaviour it hosts. It receives all pooled
 // Experience (every behaviour's), which learning policies will replay; hand-coded controllers
 // only count it. Policies are built on first use, calibrated for the scenario of the env's
-// EpisodeCommand.
+// EpisodeCommand. Actions are computed in the DDS callback that delivers the observations, for
+// all of them at once.
 
 #include <atomic>
 #include <map>
@@ -12,10 +13,8 @@
 #include <memory>
 #include <set>
 #include <string>
-#include <variant>
 #include <vector>
 
-#include "pursuit/core/blocking_queue.hpp"
 #include "pursuit/learn/policy.hpp"
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/msg/experiencePubSubTypes.h"
@@ -35,7 +34,8 @@ class LearnerService final : public Service {
   void Run() override;
 
  private:
-  using Event = std::variant<msg::EpisodeCommand, msg::Observation>;
+  void OnCommand(msg::EpisodeCommand&& command);
+  void OnObservations(std::vector<msg::Observation>&& batch);
   void ActOn(std::vector<msg::Observation>& batch);
   learn::Policy& PolicyFor(const std::string& behaviour, const std::string& calibration_key,
                            const msg::EpisodeCommand& command);
@@ -47,7 +47,7 @@ class LearnerService final : public Service {
   std::map<uint32_t, msg::EpisodeCommand> commands_;
   std::map<std::string, std::unique_ptr<learn::Policy>> policies_;  // by behaviour + scenario
   std::vector<msg::Observation> waiting_;  // observations that arrived before their command
-  core::BlockingQueue<Event> events_;
+  std::mutex mutex_;  // guards commands_, policies_ and waiting_ across DDS callbacks
   std::atomic<uint64_t> actions_{0};
   std::atomic<uint64_t> batches_{0};
   std::atomic<uint64_t> transitions_{0};

@@ -2,13 +2,15 @@
 // Perception service: SensorFrame -> Observation. Keeps one head feature extractor (template
 // tracker) per env, reset when a new episode attempt starts. The observation is the head state of
 // seed 000 Fig. 4: [theta, theta_dot, x_px, dx_pxps, visible]. Malformed or oversize frames are
-// refused and counted; no observation is published for them.
+// refused and counted; no observation is published for them. Frames are processed in the DDS
+// callback that delivers them: one thread hand-off less per control step.
 
 #include <atomic>
 #include <map>
+#include <mutex>
+#include <vector>
 #include <string>
 
-#include "pursuit/core/blocking_queue.hpp"
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/perception/head_features.hpp"
 #include "pursuit/services/service.hpp"
@@ -40,7 +42,8 @@ class PerceptionService final : public Service {
   std::string id_;
   PerceptionOptions options_;
   std::map<uint32_t, EnvState> envs_;
-  core::BlockingQueue<msg::SensorFrame> frames_in_;
+  void OnFrames(std::vector<msg::SensorFrame>&& frames);
+  std::mutex mutex_;  // callbacks of different transports may overlap
   std::atomic<uint64_t> frames_{0};
   std::atomic<uint64_t> refused_{0};
   std::atomic<uint64_t> not_visible_{0};

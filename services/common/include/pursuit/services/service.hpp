@@ -3,6 +3,8 @@
 // test can host several in one process and a main() stays a page.
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 
 namespace pursuit::services {
 
@@ -13,6 +15,12 @@ class Service {
   void Stop() { stop_requested_ = true; }
   bool StopRequested() const { return stop_requested_; }
   const std::atomic<bool>& StopFlag() const { return stop_requested_; }
+
+ protected:
+  // For services whose work runs in DDS callbacks: Run() only waits for Stop().
+  void WaitForStop() const {
+    while (!stop_requested_) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
 
  private:
   std::atomic<bool> stop_requested_{false};

@@ -4,15 +4,15 @@
 // waits on advances it one control step and publishes the Reward of that action and the next
 // SensorFrame (the last one marked terminal). Invalid actions (wrong size, NaN, infinite) are
 // rejected and counted, and end their episode with an error status; the service keeps running.
+// Work runs in the DDS callbacks that deliver commands and actions (no extra thread hand-off).
 
 #include <atomic>
 #include <map>
 #include <memory>
 #include <string>
-#include <variant>
+#include <mutex>
 #include <vector>
 
-#include "pursuit/core/blocking_queue.hpp"
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/services/latency_recorder.hpp"
 #include "pursuit/services/service.hpp"
@@ -43,7 +43,6 @@ class SimulatorService final : public Service {
     std::string env_key;  // scenario + overrides the env was built for
     std::unique_ptr<sim::Env> env;
   };
-  using Event = std::variant<msg::EpisodeCommand, msg::Action>;
 
   void OnCommand(const msg::EpisodeCommand& command);
   void OnAction(const msg::Action& action);
@@ -55,7 +54,7 @@ class SimulatorService final : public Service {
   std::string id_;
   SimulatorOptions options_;
   std::vector<Slot> slots_;
-  core::BlockingQueue<Event> events_;
+  std::mutex mutex_;  // slots_ are touched by the command and the action callbacks
   LatencyRecorder latency_;
   std::atomic<uint64_t> steps_{0};
   std::atomic<uint64_t> episodes_{0};

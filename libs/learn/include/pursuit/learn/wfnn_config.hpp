@@ -1,0 +1,81 @@
+#pragma once
+// Configuration of the wire-fitted neural network Q-learner (WFNN, seeds 000 §II and 001 §3).
+// Defaults are for the active vision head of seed 000 (state: theta, theta_dot, x_px, dx_pxps,
+// visible; action: desired joint velocity; 15 Hz) and were checked on a simplified head model in
+// tests/unit/learn/wfnn_test.cpp.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pursuit::learn {
+
+// Which target the TD update moves Q(x, u) towards.
+enum class WfnnUpdate {
+  kQ,          // seed 001 eq. (1): r + gamma max_u' Q(x', u')
+  kAdvantage,  // seed 001 eq. (3): (r + gamma max A(x'))/k + (1 - 1/k) max_u A(x, u)
+};
+
+// "q" | "advantage" (the names a YAML `update:` key takes).
+std::string WfnnUpdateName(WfnnUpdate update);
+// Throws core::UsageError naming the accepted values for an unknown name.
+WfnnUpdate ParseWfnnUpdate(const std::string& name);
+
+struct WfnnConfig {
+  // Sizes. The head: 5 observation values (theta, theta_dot, x_px, dx_pxps, visible), 1 action.
+  int state_size = 5;
+  int action_size = 1;
+
+  // Action bounds per dimension (physical units; rad/s for the head, the TPM/P ceiling). The
+  // network's action outputs are squashed with tanh into [-1, 1] and mapped linearly onto
+  // [low, high]: always inside the bounds, and the gradient never vanishes abruptly as it would
+  // with clipping (a clipped wire outside the bounds could never come back). The wire-fitter works
+  // in these normalised [-1, 1] units, so `smoothing` does not depend on the action's units.
+  std::vector<double> action_low = {-2.0};
+  std::vector<double> action_high = {2.0};
+
+  // Network input = (observation - state_offset) / state_scale, per dimension; brings each head
+  // value to about [-1, 1]: theta/0.7 rad, theta_dot/2 rad/s, x/80 px (half the 160 px image),
+  // dx/300 px/s, visible flag as is. Empty vectors mean offset 0 / scale 1 for every dimension.
+  std::vector<double> state_offset = {0.0, 0.0, 0.0, 0.0, 0.0};
+  std::vector<double> state_scale = {0.7, 2.0, 80.0, 300.0, 1.0};
+
+  int wires = 9;    // n wires (action, value) output by the network: 0.5 rad/s apart at start
+  int hidden = 30;  // tanh hidden units of the single hidden layer
+
+  double learning_rate = 0.01;  // constant SGD step, one update per replayed transition
+  // Discount per control step. 0.9 at 15 Hz is a 10-step (0.67 s) horizon: longer than a
+  // fixation saccade (~0.3-0.5 s for a 0.5 rad error), short enough to learn in a few thousand
+  // steps. Higher values learned more slowly on the head model.
+  double gamma = 0.9;
+  double smoothing = 0.01;  // wire-fitting c (eq. 2), in normalised action units per value unit
+  double epsilon = 1e-6;    // wire-fitting eps (eq. 2)
+
+  WfnnUpdate update = WfnnUpdate::kQ;
+  // Advantage learning's k = advantage_k_per_second * control_period_s (k proportional to dt,
+  // seed 001 §3.2); must give 0 < k <= 1 (k = 1 is Q-learning). 7.5/s gives k = 0.5 at 15 Hz.
+  double advantage_k_per_second = 7.5;
+  double control_period_s = 1.0 / 15.0;
+
+  // Exploration: Gaussian noise of this standard deviation (action units, rad/s) added to the
+  // greedy action and clipped to the bounds. SetExploration(false) turns it off.
+  double exploration_std = 0.3;
+
+  int replay_capacity = 20000;  // transitions; ~22 minutes of experience at 15 Hz
+  // The acting copy of the weights is replaced by the learner copy every `publish_every` SGD
+  // updates (each publish increments Version()).
+  int publish_every = 50;
+  // 0: bootstrap max_u' Q(x', u') from the learner's own current weights (as in the seeds).
+  // N > 0: from a target copy refreshed every N updates.
+  int target_sync_every = 0;
+
+  uint64_t seed = 1;  // weights init, replay sampling and exploration noise
+
+  // k of eq. (3).
+  double AdvantageK() const { return advantage_k_per_second * control_period_s; }
+};
+
+// Every problem with `config` (empty when valid), each naming the field and what is accepted.
+std::vector<std::string> ValidateWfnnConfig(const WfnnConfig& config);
+
+}  // namespace pursuit::learn

@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <string>
+
+#include "pursuit/learn/wfnn.hpp"
+
+namespace pursuit::learn {
+namespace {
+
+Eigen::VectorXd RandomVec(int n, std::mt19937_64& rng, double scale = 1.0) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = u(rng);
+  return v;
+}
+
+// A learner with some history: a wrapped replay buffer, training, a pending (unpublished) part.
+std::unique_ptr<WfnnLearner> TrainedLearner(WfnnConfig config = {}) {
+  config.replay_capacity = 300;
+  config.publish_every = 40;
+  config.seed = 99;
+  auto learner = std::make_unique<WfnnLearner>(config);
+  std::mt19937_64 rng(8);
+  for (int i = 0; i < 450; ++i) {
+    learner->Add(RandomVec(5, rng), RandomVec(1, rng, 2.0), -std::abs(RandomVec(1, rng)[0]),
+                 RandomVec(5, rng), i % 37 == 0);
+  }
+  learner->TrainSteps(1010);
+  learner->Act(Matrix::Zero(3, 5));  // advances the exploration RNG
+  return learner;
+}
+
+void ExpectSameState(const WfnnLearner& a, const WfnnLearner& b) {
+  EXPECT_EQ(a.LearnerNetwork().Parameters(), b.LearnerNetwork().Parameters());
+  EXPECT_EQ(a.ActingNetwork().Parameters(), b.ActingNetwork().Parameters());
+  EXPECT_EQ(a.Version(), b.Version());
+  EXPECT_EQ(a.UpdateCount(), b.UpdateCount());
+  const ReplayBuffer ra = a.ReplayContents();
+  const ReplayBuffer rb = b.ReplayContents();
+  ASSERT_EQ(ra.Size(), rb.Size());
+  EXPECT_EQ(ra.NextSlot(), rb.NextSlot());
+  for (std::size_t i = 0; i < ra.Size(); ++i) {
+    EXPECT_EQ(ra.Slot(i).observation, rb.Slot(i).observation);
+    EXPECT_EQ(ra.Slot(i).action, rb.Slot(i).action);
+    EXPECT_EQ(ra.Slot(i).reward, rb.Slot(i).reward);
+    EXPECT_EQ(ra.Slot(i).next_observation, rb.Slot(i).next_observation);
+    EXPECT_EQ(ra.Slot(i).terminated, rb.Slot(i).terminated);
+  }
+}
+
+std::string ErrorOf(const std::string& bytes) {
+  try {
+    WfnnLearner::Deserialize(bytes);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(WfnnCheckpoint, RoundTripIsBitForBitAndContinuesIdentically) {
+  WfnnConfig config;
+  config.update = WfnnUpdate::kAdvantage;
+  config.target_sync_every = 100;
+  const auto original = TrainedLearner(config);
+  const std::string bytes = original->Serialize();
+  EXPECT_EQ(bytes.compare(0, 12, "pursuit-wfnn"), 0);
+  const auto restored = WfnnLearner::Deserialize(bytes);
+  EXPECT_EQ(restored->Serialize(), bytes);
+  ExpectSameState(*original, *restored);
+  EXPECT_EQ(restored->Config().update, WfnnUpdate::kAdvantage);
+  EXPECT_EQ(restored->Config().replay_capacity, 300);
+  EXPECT_EQ(restored->Config().state_scale, config.state_scale);
+  EXPECT_EQ(original->ReplaySize(), 300u);
+
+  // Subsequent exploring actions and training are identical.
+  std::mt19937_64 rng(3);
+  Matrix obs(6, 5);
+  for (int r = 0; r < 6; ++r) obs.row(r) = RandomVec(5, rng, 1.0).transpose();
+  EXPECT_EQ(original->Act(obs), restored->Act(obs));
+  const WfnnTrainStats sa = original->TrainSteps(333);
+  const WfnnTrainStats sb = restored->TrainSteps(333);
+  EXPECT_EQ(sa.mean_loss, sb.mean_loss);
+  ExpectSameState(*original, *restored);
+  EXPECT_EQ(original->Act(obs), restored->Act(obs));
+  EXPECT_EQ(original->Serialize(), restored->Serialize());
+}
+
+TEST(WfnnCheckpoint, KeepsTheExplorationSwitch) {
+  WfnnLearner learner;
+  learner.SetExploration(false);
+  EXPECT_FALSE(WfnnLearner::Deserialize(learner.Serialize())->Exploration());
+}
+
+TEST(WfnnCheckpoint, CorruptDataGivesClearErrors) {
+  const std::string good = TrainedLearner()->Serialize();
+  ASSERT_EQ(ErrorOf(good), "");
+
+  std::string magic = good;
+  magic[0] = 'X';
+  EXPECT_NE(ErrorOf(magic).find("magic 'pursuit-wfnn'"), std::string::npos) << ErrorOf(magic);
+  EXPECT_NE(ErrorOf("").find("magic"), std::string::npos);
+  EXPECT_NE(ErrorOf("{\"weights\": []}").find("not a WFNN checkpoint"), std::string::npos);
+
+  std::string version = good;
+  const uint32_t v99 = 99;
+  std::memcpy(version.data() + 12, &v99, sizeof(v99));
+  EXPECT_NE(ErrorOf(version).find("format version 99 is not supported"), std::string::npos)
+      << ErrorOf(version);
+
+  const std::string truncated = good.substr(0, good.size() - 100);
+  EXPECT_NE(ErrorOf(truncated).find("truncated"), std::string::npos) << ErrorOf(truncated);
+  EXPECT_NE(ErrorOf(good.substr(0, 14)).find("truncated"), std::string::npos)
+      << ErrorOf(good.substr(0, 14));
+
+  // The algorithm name follows magic (12), version (4), size (8) and its length (4).
+  std::string algorithm = good;
+  algorithm.replace(28, 4, "ppo_");
+  EXPECT_NE(ErrorOf(algorithm).find("algorithm is 'ppo_', expected 'wfnn'"), std::string::npos)
+      << ErrorOf(algorithm);
+
+  std::string flipped = good;
+  flipped[good.size() / 2] = static_cast<char>(flipped[good.size() / 2] ^ 0x10);
+  EXPECT_NE(ErrorOf(flipped).find("checksum"), std::string::npos) << ErrorOf(flipped);
+}
+
+TEST(WfnnCheckpoint, CheckCompatibleNamesExpectedAndFoundSizes) {
+  WfnnLearner learner;
+  EXPECT_NO_THROW(learner.CheckCompatible(5, 1));
+  try {
+    learner.CheckCompatible(4, 2);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("expects observation size 5 and action size 1"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("found observation size 4 and action size 2"), std::string::npos)
+        << what;
+  }
+}
+
+}  // namespace
+}  // namespace pursuit::learn
