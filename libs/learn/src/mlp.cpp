@@ -53,8 +53,7 @@ Mlp::Mlp(int inputs, int hidden, int outputs) {
   b2_ = Eigen::VectorXd::Zero(outputs);
 }
 
-Mlp::Mlp(int inputs, int hidden, int outputs, std::mt19937_64& rng)
-    : Mlp(inputs, hidden, outputs) {
+Mlp::Mlp(int inputs, int hidden, int outputs, std::mt19937_64& rng) : Mlp(inputs, hidden, outputs) {
   const double bound1 = 1.0 / std::sqrt(static_cast<double>(inputs));
   const double bound2 = 1.0 / std::sqrt(static_cast<double>(hidden));
   FillUniform(w1_, bound1, rng);
@@ -81,18 +80,16 @@ Matrix Mlp::Forward(const Matrix& inputs, MlpCache* cache) const {
 
 MlpGradients Mlp::Backward(const MlpCache& cache, const Matrix& output_grad) const {
   if (output_grad.cols() != Outputs() || output_grad.rows() != cache.hidden.rows()) {
-    throw std::invalid_argument("Mlp::Backward: output gradient is " +
-                                std::to_string(output_grad.rows()) + " x " +
-                                std::to_string(output_grad.cols()) + ", expected " +
-                                std::to_string(cache.hidden.rows()) + " x " +
-                                std::to_string(Outputs()));
+    throw std::invalid_argument(
+        "Mlp::Backward: output gradient is " + std::to_string(output_grad.rows()) + " x " +
+        std::to_string(output_grad.cols()) + ", expected " + std::to_string(cache.hidden.rows()) +
+        " x " + std::to_string(Outputs()));
   }
   MlpGradients g;
   g.w2 = output_grad.transpose() * cache.hidden;
   g.b2 = output_grad.colwise().sum().transpose();
   // Through the tanh: d tanh(z)/dz = 1 - tanh(z)^2.
-  const Matrix dz =
-      ((output_grad * w2_).array() * (1.0 - cache.hidden.array().square())).matrix();
+  const Matrix dz = ((output_grad * w2_).array() * (1.0 - cache.hidden.array().square())).matrix();
   g.w1 = dz.transpose() * cache.inputs;
   g.b1 = dz.colwise().sum().transpose();
   return g;
@@ -121,9 +118,8 @@ Eigen::VectorXd Mlp::Parameters() const {
 
 void Mlp::SetParameters(const Eigen::VectorXd& parameters) {
   if (parameters.size() != ParameterCount()) {
-    throw std::invalid_argument("Mlp::SetParameters: expected " +
-                                std::to_string(ParameterCount()) + " values, got " +
-                                std::to_string(parameters.size()));
+    throw std::invalid_argument("Mlp::SetParameters: expected " + std::to_string(ParameterCount()) +
+                                " values, got " + std::to_string(parameters.size()));
   }
   Eigen::Index offset = 0;
   Unpack(parameters, w1_, offset);

@@ -4,7 +4,6 @@
 // foreign file gives a message that says where it went wrong.
 
 #include <Eigen/Dense>
-
 #include <cstdint>
 #include <istream>
 #include <ostream>
@@ -66,8 +65,8 @@ void ReadVector(std::istream& in, Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& v,
   if (n != static_cast<uint64_t>(expected_size) || scalar_bytes != sizeof(Scalar)) {
     throw core::UsageError(std::string("PPO checkpoint: ") + what + " has " + std::to_string(n) +
                            " values of " + std::to_string(scalar_bytes) + " bytes, expected " +
-                           std::to_string(expected_size) + " of " +
-                           std::to_string(sizeof(Scalar)) + " bytes (different configuration?)");
+                           std::to_string(expected_size) + " of " + std::to_string(sizeof(Scalar)) +
+                           " bytes (different configuration?)");
   }
   v.resize(expected_size);
   in.read(reinterpret_cast<char*>(v.data()),

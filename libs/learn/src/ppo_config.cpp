@@ -49,8 +49,8 @@ std::vector<std::string> ValidatePpoConfig(const PpoConfig& c) {
 double PpoScheduleMultiplier(PpoSchedule schedule, int64_t timesteps_so_far,
                              int64_t total_timesteps) {
   if (schedule == PpoSchedule::kConstant) return 1.0;
-  const double frac =
-      static_cast<double>(timesteps_so_far) / static_cast<double>(std::max<int64_t>(total_timesteps, 1));
+  const double frac = static_cast<double>(timesteps_so_far) /
+                      static_cast<double>(std::max<int64_t>(total_timesteps, 1));
   return std::max(1.0 - frac, 0.0);
 }
 

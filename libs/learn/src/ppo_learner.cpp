@@ -42,8 +42,7 @@ PpoLearner::PpoLearner(PpoConfig config)
       buffer_(config_.observation_size, config_.action_size, config_.timesteps_per_batch),
       rng_(core::EpisodeSeed(config_.seed, 0, 1)) {
   action_low_ = Eigen::Map<const Eigen::VectorXd>(config_.action_low.data(), config_.action_size);
-  action_high_ =
-      Eigen::Map<const Eigen::VectorXd>(config_.action_high.data(), config_.action_size);
+  action_high_ = Eigen::Map<const Eigen::VectorXd>(config_.action_high.data(), config_.action_size);
   single_x_.resize(config_.observation_size);
   grad_ = VectorF::Zero(nets_.ParameterCount());
 }
@@ -82,8 +81,8 @@ void PpoLearner::ActSingle(const double* observation, double* raw_action, double
     if (action != nullptr) action[j] = std::clamp(a, action_low_[j], action_high_[j]);
   }
   if (log_prob != nullptr) {
-    *log_prob = -0.5 * sq - 0.5 * kLog2Pi * config_.action_size -
-                static_cast<double>(log_std.sum());
+    *log_prob =
+        -0.5 * sq - 0.5 * kLog2Pi * config_.action_size - static_cast<double>(log_std.sum());
   }
   if (value != nullptr) *value = static_cast<double>(nets_.ValueSingle(single_x_));
 }
@@ -181,8 +180,7 @@ PpoUpdateStats PpoLearner::Update() {
     const Eigen::VectorXd resid = ret - values;
     const double var_resid = (resid.array() - resid.mean()).square().mean();
     stats.explained_variance = var_ret > 0.0 ? 1.0 - var_resid / var_ret : 0.0;
-    stats.mean_reward =
-        Eigen::Map<const Eigen::VectorXd>(buffer_.Rewards().data(), n).mean();
+    stats.mean_reward = Eigen::Map<const Eigen::VectorXd>(buffer_.Rewards().data(), n).mean();
   }
   // 2. Standardised advantages (numpy's population std).
   const double adv_mean = adv.mean();
@@ -239,9 +237,8 @@ PpoUpdateStats PpoLearner::Update() {
   }
 
   // 6. Statistics over the whole batch with the new weights.
-  const PpoPolicyLossTerms terms = nets_.PolicyLoss(batch_x_, batch_a_, old_log_probs_,
-                                                    advantages_f_, clip, config_.entropy_coeff,
-                                                    nullptr);
+  const PpoPolicyLossTerms terms = nets_.PolicyLoss(
+      batch_x_, batch_a_, old_log_probs_, advantages_f_, clip, config_.entropy_coeff, nullptr);
   stats.policy_loss = terms.surrogate;
   stats.entropy_penalty = terms.entropy_penalty;
   stats.entropy = terms.entropy;

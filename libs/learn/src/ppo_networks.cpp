@@ -305,7 +305,8 @@ void PpoNetworksT<Scalar>::Deserialize(std::istream& in) {
                            std::to_string(layers));
   }
   std::vector<int> hidden;
-  for (int32_t i = 0; i < layers; ++i) hidden.push_back(ppo_io::ReadPod<int32_t>(in, "hidden size"));
+  for (int32_t i = 0; i < layers; ++i)
+    hidden.push_back(ppo_io::ReadPod<int32_t>(in, "hidden size"));
   if (obs != shape_.observation_size || act != shape_.action_size ||
       hidden != shape_.hidden_sizes) {
     auto describe = [](int o, int a, const std::vector<int>& h) {
@@ -313,10 +314,9 @@ void PpoNetworksT<Scalar>::Deserialize(std::istream& in) {
       for (size_t i = 0; i < h.size(); ++i) s += (i ? "," : "") + std::to_string(h[i]);
       return s + "]";
     };
-    throw core::UsageError("PPO checkpoint: networks have " + describe(obs, act, hidden) +
-                           " but this learner has " +
-                           describe(shape_.observation_size, shape_.action_size,
-                                    shape_.hidden_sizes));
+    throw core::UsageError(
+        "PPO checkpoint: networks have " + describe(obs, act, hidden) + " but this learner has " +
+        describe(shape_.observation_size, shape_.action_size, shape_.hidden_sizes));
   }
   Vector params;
   ppo_io::ReadVector<Scalar>(in, params, params_.size(), "network parameters");

@@ -100,8 +100,9 @@ void PpoRolloutBuffer::ComputeAdvantages(double gamma, double lambda,
                                          Eigen::VectorXd& advantages,
                                          Eigen::VectorXd& returns) const {
   if (bootstrap.size() != segments_.size()) {
-    throw std::invalid_argument("PpoRolloutBuffer::ComputeAdvantages: need one bootstrap value "
-                                "per segment");
+    throw std::invalid_argument(
+        "PpoRolloutBuffer::ComputeAdvantages: need one bootstrap value "
+        "per segment");
   }
   advantages.resize(Size());
   returns.resize(Size());

@@ -35,7 +35,7 @@ void CheckSize(const Eigen::VectorXd& v, int expected, const char* what) {
 
 }  // namespace
 
-WfnnLearner::WfnnLearner(WfnnConfig config)
+WfnnLearner::WfnnLearner(const WfnnConfig& config)
     : config_(Validated(config)),
       q_(config_),
       train_rng_(core::EpisodeSeed(config_.seed, 0, kReplayStream)),

@@ -2,6 +2,7 @@
 // Private to libs/learn: little-endian binary writer/reader for checkpoints. The reader checks
 // every read against the data's end and throws std::invalid_argument naming what was being read.
 
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -31,9 +32,9 @@ class ByteWriter {
   template <typename T>
   void Put(T value) {
     static_assert(std::is_arithmetic_v<T>);
-    char raw[sizeof(T)];
-    std::memcpy(raw, &value, sizeof(T));
-    out_.append(raw, sizeof(T));
+    std::array<char, sizeof(T)> raw{};
+    std::memcpy(raw.data(), &value, sizeof(T));
+    out_.append(raw.data(), raw.size());
   }
   void PutString(std::string_view s) {
     Put<uint32_t>(static_cast<uint32_t>(s.size()));

@@ -18,8 +18,8 @@ namespace {
 using detail::ByteReader;
 using detail::ByteWriter;
 
-constexpr std::size_t kMagicSize = sizeof(kWfnnMagic) - 1;  // without the NUL
-constexpr char kOptimiser[] = "sgd";
+constexpr std::size_t kMagicSize = kWfnnMagic.size();
+constexpr std::string_view kOptimiser = "sgd";
 
 void PutVector(ByteWriter& w, const std::vector<double>& v) {
   w.Put<uint32_t>(static_cast<uint32_t>(v.size()));
@@ -150,7 +150,7 @@ std::string WfnnLearner::Serialize() const {
   // Lock order (everywhere): learn, replay, act, snapshot.
   std::scoped_lock lock(learn_mutex_, replay_mutex_, act_mutex_, snapshot_mutex_);
   ByteWriter w;
-  w.PutRaw(std::string_view(kWfnnMagic, kMagicSize));
+  w.PutRaw(kWfnnMagic);
   w.Put<uint32_t>(kWfnnFormatVersion);
   const std::size_t size_at = w.Bytes().size();
   w.Put<uint64_t>(0);  // total size, patched below
@@ -202,8 +202,9 @@ std::unique_ptr<WfnnLearner> WfnnLearner::Deserialize(const std::string& bytes) 
   }
   const auto total = r.Get<uint64_t>("total size");
   if (total != bytes.size()) {
-    r.Fail(std::string(total > bytes.size() ? "truncated" : "trailing bytes") + ": the header says " +
-           std::to_string(total) + " bytes, got " + std::to_string(bytes.size()));
+    r.Fail(std::string(total > bytes.size() ? "truncated" : "trailing bytes") +
+           ": the header says " + std::to_string(total) + " bytes, got " +
+           std::to_string(bytes.size()));
   }
   uint64_t stored_hash = 0;
   std::memcpy(&stored_hash, bytes.data() + bytes.size() - sizeof(uint64_t), sizeof(uint64_t));
@@ -233,13 +234,18 @@ std::unique_ptr<WfnnLearner> WfnnLearner::Deserialize(const std::string& bytes) 
   learner->version_.store(r.Get<uint32_t>("acting version"));
   const std::string optimiser = r.GetString("optimiser");
   if (optimiser != kOptimiser) {
-    r.Fail("optimiser is '" + optimiser + "', this build has '" + kOptimiser + "'");
+    r.Fail("optimiser is '" + optimiser + "', this build has '" + std::string(kOptimiser) + "'");
   }
   const auto optimiser_state = r.Get<uint64_t>("optimiser state size");
-  if (optimiser_state != 0) r.Fail("plain SGD has no optimiser state, found " +
-                                   std::to_string(optimiser_state) + " values");
+  if (optimiser_state != 0)
+    r.Fail("plain SGD has no optimiser state, found " + std::to_string(optimiser_state) +
+           " values");
   learner->updates_ = r.Get<uint64_t>("update count");
   learner->since_publish_ = r.Get<int32_t>("updates since publish");
+  if (learner->since_publish_ < 0 || learner->since_publish_ >= config.publish_every) {
+    r.Fail("updates since publish " + std::to_string(learner->since_publish_) +
+           " is outside [0, publish_every = " + std::to_string(config.publish_every) + ")");
+  }
   learner->rejected_ = r.Get<uint64_t>("rejected transitions");
   learner->train_rng_ = RngFromText(r, r.GetString("train RNG"), "train RNG");
   learner->act_rng_ = RngFromText(r, r.GetString("exploration RNG"), "exploration RNG");

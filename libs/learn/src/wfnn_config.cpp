@@ -37,8 +37,8 @@ std::vector<std::string> ValidateWfnnConfig(const WfnnConfig& c) {
              std::to_string(c.action_low[i]) + ", " + std::to_string(c.action_high[i]) + "]");
   }
   need(c.state_offset.empty() || c.state_offset.size() == state_size,
-       "state_offset needs state_size (" + std::to_string(c.state_size) +
-           ") values or none, got " + std::to_string(c.state_offset.size()));
+       "state_offset needs state_size (" + std::to_string(c.state_size) + ") values or none, got " +
+           std::to_string(c.state_offset.size()));
   need(c.state_scale.empty() || c.state_scale.size() == state_size,
        "state_scale needs state_size (" + std::to_string(c.state_size) + ") values or none, got " +
            std::to_string(c.state_scale.size()));

@@ -26,7 +26,8 @@ WfnnQFunction::WfnnQFunction(const WfnnConfig& config)
       fit_{config.smoothing, config.epsilon} {
   for (int i = 0; i < state_size_; ++i) {
     if (!config.state_offset.empty()) offset_[i] = config.state_offset[static_cast<size_t>(i)];
-    if (!config.state_scale.empty()) inv_scale_[i] = 1.0 / config.state_scale[static_cast<size_t>(i)];
+    if (!config.state_scale.empty())
+      inv_scale_[i] = 1.0 / config.state_scale[static_cast<size_t>(i)];
   }
   for (int j = 0; j < action_size_; ++j) {
     const double lo = config.action_low[static_cast<size_t>(j)];

@@ -59,8 +59,7 @@ WireFitEvaluation WireFitEvaluate(const Matrix& wire_actions, const Eigen::Vecto
   const double den = w.sum();
   e.value = w.dot(wire_values) / den;
   // g_i = (q_i - Q) w_i^2 / D = -dQ/dd_i.
-  const Eigen::VectorXd g =
-      ((wire_values.array() - e.value) * w.array().square() / den).matrix();
+  const Eigen::VectorXd g = ((wire_values.array() - e.value) * w.array().square() / den).matrix();
   const double c = params.smoothing;
   e.d_values = (w.array() / den + c * g.array()).matrix();
   e.d_values[e.best] -= c * g.sum();

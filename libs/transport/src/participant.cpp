@@ -3,6 +3,9 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include <mutex>
 #include <stdexcept>
 
 namespace pursuit::transport {
@@ -16,7 +19,23 @@ eprosima::fastrtps::Duration_t Seconds(double s) {
 }
 }  // namespace
 
+namespace {
+// Intra-process delivery calls a reader's listener inside the writer's write(). Services do their
+// work in listeners and write onwards, so services hosted in one process (the integration tests)
+// would recurse through the whole episode and deadlock on their own locks. Delivery between
+// participants of one process therefore goes through the transports, as between processes.
+void DisableIntraprocessDelivery() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    eprosima::fastrtps::LibrarySettingsAttributes settings;
+    settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  });
+}
+}  // namespace
+
 Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
+  DisableIntraprocessDelivery();
   if (options.domain_id < 0 || options.domain_id > 232) {
     throw std::invalid_argument("DDS domain id " + std::to_string(options.domain_id) +
                                 " is out of range; accepted: [0, 232]");

@@ -1,12 +1,13 @@
 // Adam against a hand computation of two steps (Baselines MpiAdam's update).
 
+#include "pursuit/learn/adam.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <sstream>
 
 #include "pursuit/core/errors.hpp"
-#include "pursuit/learn/adam.hpp"
 
 namespace pursuit::learn {
 namespace {

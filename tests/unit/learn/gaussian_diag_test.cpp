@@ -1,12 +1,12 @@
 // The diagonal Gaussian's log-density, entropy and KL against their closed forms.
 
+#include "pursuit/learn/gaussian_diag.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include "pursuit/learn/gaussian_diag.hpp"
 
 namespace pursuit::learn {
 namespace {

@@ -69,8 +69,8 @@ TEST(Mlp, BackpropMatchesCentralFiniteDifferences) {
     net.SetParameters(p);
     const double down = Loss(net, x, r);
     const double numeric = (up - down) / (2 * h);
-    const double rel = std::abs(numeric - analytic[i]) /
-                       std::max(std::abs(numeric) + std::abs(analytic[i]), 1e-6);
+    const double rel =
+        std::abs(numeric - analytic[i]) / std::max(std::abs(numeric) + std::abs(analytic[i]), 1e-6);
     worst = std::max(worst, rel);
   }
   EXPECT_LT(worst, 1e-5);

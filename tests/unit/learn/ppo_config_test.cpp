@@ -1,9 +1,10 @@
 // Table 5.1 defaults, the linear schedule and config validation.
 
+#include "pursuit/learn/ppo_config.hpp"
+
 #include <gtest/gtest.h>
 
 #include "pursuit/core/errors.hpp"
-#include "pursuit/learn/ppo_config.hpp"
 #include "pursuit/learn/ppo_learner.hpp"
 
 namespace pursuit::learn {

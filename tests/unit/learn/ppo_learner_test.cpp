@@ -1,6 +1,8 @@
 // PpoLearner: acting contract, learning on toy continuous tasks with a fixed seed, and
 // checkpoint round trips.
 
+#include "pursuit/learn/ppo_learner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <sstream>
 
 #include "pursuit/core/errors.hpp"
-#include "pursuit/learn/ppo_learner.hpp"
 
 namespace pursuit::learn {
 namespace {
@@ -153,7 +154,7 @@ TEST(PpoLearnerTest, WithoutExplorationActsWithTheMean) {
   const Matrix a1 = learner.Act(obs);
   const Matrix a2 = learner.Act(obs);
   EXPECT_EQ(a1, a2);
-  EXPECT_EQ(learner.Act(obs.topRows(1)), a1.topRows(1));
+  EXPECT_TRUE(learner.Act(obs.topRows(1)).isApprox(a1.topRows(1), 1e-5));  // gemv vs gemm
   EXPECT_EQ(learner.Name(), "ppo");
   EXPECT_EQ(learner.Version(), 1U);
   EXPECT_THROW(learner.Act(Matrix::Zero(1, 4)), std::invalid_argument);

@@ -2,6 +2,8 @@
 // where the clip is inactive for every sample and at one where it is active for some, plus the
 // initialisation and forward-pass contracts of PpoNetworks.
 
+#include "pursuit/learn/ppo_networks.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <random>
 
 #include "pursuit/learn/gaussian_diag.hpp"
-#include "pursuit/learn/ppo_networks.hpp"
 
 namespace pursuit::learn {
 namespace {
@@ -180,9 +181,8 @@ TEST(PpoNetworksTest, SurrogateAtOldPolicyIsMinusMeanAdvantage) {
 TEST(PpoNetworksTest, InitialisationIsNormcWithZeroLogStdAndBiases) {
   PpoNetworkShape shape;  // 49 -> 64 -> 64 -> 8 and value 49 -> 64 -> 64 -> 1
   Nets nets(shape, 3);
-  EXPECT_EQ(nets.ParameterCount(),
-            (49 * 64 + 64) + (64 * 64 + 64) + (64 * 8 + 8) + 8 + (49 * 64 + 64) + (64 * 64 + 64) +
-                (64 + 1));
+  EXPECT_EQ(nets.ParameterCount(), (49 * 64 + 64) + (64 * 64 + 64) + (64 * 8 + 8) + 8 +
+                                       (49 * 64 + 64) + (64 * 64 + 64) + (64 + 1));
   EXPECT_TRUE(nets.LogStd().isZero());
   const Vec& p = nets.Parameters();
   // Policy layer 1: W1 is 64 x 49 column-major at offset 0; every row has norm 1.

@@ -1,11 +1,11 @@
 // GAE on a hand-computed 3-step example (terminal and truncated ends), per-episode segments of
 // interleaved steps, and step validation.
 
+#include "pursuit/learn/ppo_rollout.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
-
-#include "pursuit/learn/ppo_rollout.hpp"
 
 namespace pursuit::learn {
 namespace {
@@ -86,7 +86,8 @@ TEST(PpoGaeTest, InterleavedEpisodesAreComputedPerSegment) {
   EXPECT_NEAR(adv[1], 4.80272, 1e-12);
   EXPECT_NEAR(adv[3], 4.726, 1e-12);
   EXPECT_NEAR(adv[4], 3.3, 1e-12);
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(ret[i], adv[i] + buffer.Values()[static_cast<size_t>(i)], 1e-12);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(ret[i], adv[i] + buffer.Values()[static_cast<size_t>(i)], 1e-12);
   // Observations and actions are stored column per step in arrival order.
   EXPECT_EQ(buffer.Observations()(0, 3), 1.0);
   EXPECT_NEAR(buffer.Actions()(0, 4), 0.2, 1e-15);

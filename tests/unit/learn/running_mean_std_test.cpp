@@ -1,12 +1,13 @@
 // Running observation statistics against batch statistics, clipping and serialisation.
 
+#include "pursuit/learn/running_mean_std.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <sstream>
 
 #include "pursuit/core/errors.hpp"
-#include "pursuit/learn/running_mean_std.hpp"
 
 namespace pursuit::learn {
 namespace {

@@ -133,10 +133,8 @@ TEST(WfnnCheckpoint, CheckCompatibleNamesExpectedAndFoundSizes) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("expects observation size 5 and action size 1"), std::string::npos)
-        << what;
-    EXPECT_NE(what.find("found observation size 4 and action size 2"), std::string::npos)
-        << what;
+    EXPECT_NE(what.find("expects observation size 5 and action size 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("found observation size 4 and action size 2"), std::string::npos) << what;
   }
 }
 

@@ -30,8 +30,7 @@ class HeadModel {
   Matrix Observation() const {
     Matrix o(1, 5);
     const bool visible = std::abs(x_) <= kHalfWidthPx;
-    o << theta_, theta_dot_, std::clamp(x_, -kHalfWidthPx, kHalfWidthPx), dx_,
-        visible ? 1.0 : 0.0;
+    o << theta_, theta_dot_, std::clamp(x_, -kHalfWidthPx, kHalfWidthPx), dx_, visible ? 1.0 : 0.0;
     return o;
   }
   double Step(double u) {
@@ -106,7 +105,7 @@ TEST(WfnnHeadLearning, GreedyPolicyFixatesAfterAFewThousandSteps) {
       MeanPixelError([&p](const Matrix& obs) { return p.Act(obs)(0, 0); });
   const double still_px = MeanPixelError([](const Matrix&) { return 0.0; });
 
-  WfnnConfig config;  // the head defaults
+  WfnnConfig config;         // the head defaults
   const int episodes = 150;  // 4,500 steps = 5 minutes at 15 Hz
   const LearningResult q = Learn(config, episodes, 10);
   config.update = WfnnUpdate::kAdvantage;
@@ -114,8 +113,7 @@ TEST(WfnnHeadLearning, GreedyPolicyFixatesAfterAFewThousandSteps) {
   std::printf(
       "head model, mean |x| px over 20 greedy episodes: not moving %.1f, proportional %.1f | "
       "Q-learning untrained %.1f -> trained %.1f | advantage untrained %.1f -> trained %.1f\n",
-      still_px, proportional_px, q.untrained_px, q.trained_px, adv.untrained_px,
-      adv.trained_px);
+      still_px, proportional_px, q.untrained_px, q.trained_px, adv.untrained_px, adv.trained_px);
   // Seen with seed 1: not moving 30.0, proportional 2.8, Q 66.2 -> 2.7, advantage 66.2 -> 5.4;
   // over seeds 1-8 Q-learning ends at 2.7-5.6 px.
   EXPECT_LT(q.trained_px, 0.25 * q.untrained_px);

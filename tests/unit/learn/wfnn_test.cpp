@@ -292,10 +292,14 @@ TEST(WfnnLearner, ActAndTrainStepsRunConcurrently) {
     for (int round = 0; round < 4; ++round) learner.TrainSteps(5000);
     done = true;
   });
+  std::atomic<bool> checkpoint_ok{false};
   std::thread adder([&] {
     std::mt19937_64 r2(6);
-    while (!done) {
+    for (int i = 0; !done; ++i) {
       learner.Add(RandomVec(5, r2), RandomVec(1, r2), -0.1, RandomVec(5, r2), false);
+      if (i == 20) {  // a checkpoint taken while the others run (takes every lock)
+        checkpoint_ok = WfnnLearner::Deserialize(learner.Serialize())->ReplaySize() > 500u;
+      }
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   });
@@ -322,6 +326,7 @@ TEST(WfnnLearner, ActAndTrainStepsRunConcurrently) {
   EXPECT_EQ(learner.UpdateCount(), 20000u);
   EXPECT_EQ(learner.Version(), 1000u);
   EXPECT_GT(learner.ReplaySize(), 500u);
+  EXPECT_TRUE(checkpoint_ok);
 }
 
 TEST(WfnnLearner, RegistryMakesAnUntrainedHeadLearner) {

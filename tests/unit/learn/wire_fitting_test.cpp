@@ -50,9 +50,9 @@ TEST_P(WireFitGradients, MatchCentralFiniteDifferences) {
       Eigen::VectorXd up = p.values, down = p.values;
       up[k] += h;
       down[k] -= h;
-      const double numeric = (WireFitValue(p.actions, up, p.u, params) -
-                              WireFitValue(p.actions, down, p.u, params)) /
-                             (2 * h);
+      const double numeric =
+          (WireFitValue(p.actions, up, p.u, params) - WireFitValue(p.actions, down, p.u, params)) /
+          (2 * h);
       EXPECT_LT(RelErr(numeric, e.d_values[k]), 1e-5)
           << "dQ/dq_" << k << (k == e.best ? " (best wire)" : "") << " trial " << trial;
       for (int j = 0; j < 2; ++j) {

@@ -10,7 +10,6 @@
 // (tests).
 
 #include <Eigen/Dense>
-
 #include <cstdint>
 #include <iosfwd>
 

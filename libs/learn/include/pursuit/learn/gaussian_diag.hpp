@@ -6,7 +6,6 @@
 //   KL(p||q) = sum_j log(sigma_q/sigma_p) + (sigma_p^2 + (mu_p - mu_q)^2) / (2 sigma_q^2) - 1/2
 
 #include <Eigen/Dense>
-
 #include <cmath>
 #include <random>
 
@@ -27,8 +26,7 @@ void GaussianDiagLogProbs(const Eigen::Ref<const ColMatrix<Scalar>>& means,
                           Eigen::Ref<ColVector<Scalar>> out) {
   const Eigen::Index k = means.rows();
   const ColVector<Scalar> inv_std = (-log_std.array()).exp().matrix();
-  const Scalar constant =
-      Scalar(-0.5 * kLog2Pi * static_cast<double>(k)) - log_std.sum();
+  const Scalar constant = Scalar(-0.5 * kLog2Pi * static_cast<double>(k)) - log_std.sum();
   out = (Scalar(-0.5) *
          ((actions - means).array().colwise() * inv_std.array()).square().colwise().sum())
             .transpose()
@@ -41,8 +39,8 @@ Scalar GaussianDiagLogProb(const Eigen::Ref<const ColVector<Scalar>>& mean,
                            const Eigen::Ref<const ColVector<Scalar>>& log_std,
                            const Eigen::Ref<const ColVector<Scalar>>& action) {
   const auto z = ((action - mean).array() * (-log_std.array()).exp());
-  return Scalar(-0.5) * z.square().sum() - Scalar(0.5 * kLog2Pi * static_cast<double>(mean.size())) -
-         log_std.sum();
+  return Scalar(-0.5) * z.square().sum() -
+         Scalar(0.5 * kLog2Pi * static_cast<double>(mean.size())) - log_std.sum();
 }
 
 template <typename Scalar>

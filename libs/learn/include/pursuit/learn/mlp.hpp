@@ -11,7 +11,6 @@
 // is how the WFNN learner publishes an acting copy.
 
 #include <Eigen/Dense>
-
 #include <cstdint>
 #include <random>
 

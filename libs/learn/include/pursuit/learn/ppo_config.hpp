@@ -27,19 +27,19 @@ struct PpoConfig {
   std::vector<double> action_low = std::vector<double>(8, -1.0);
   std::vector<double> action_high = std::vector<double>(8, 1.0);
 
-  int timesteps_per_batch = 2048;  // Table 5.1: time steps per actor batch
-  double clip_param = 0.2;         // Table 5.1: clipping parameter epsilon
-  double entropy_coeff = 0.0;      // Table 5.1: entropy coefficient
-  int optim_epochs = 10;           // Table 5.1: optimisation epochs
-  double optim_stepsize = 3e-4;    // Table 5.1: optimisation step size (Adam)
-  int optim_batch_size = 64;       // Table 5.1: optimisation (mini)batch size
-  double gamma = 0.99;             // Table 5.1: discount factor
-  double lambda = 0.95;            // Table 5.1: GAE lambda ("advantage estimation")
-  PpoSchedule schedule = PpoSchedule::kLinear;  // Table 5.1: schedule (clip and step size)
+  int timesteps_per_batch = 2048;                 // Table 5.1: time steps per actor batch
+  double clip_param = 0.2;                        // Table 5.1: clipping parameter epsilon
+  double entropy_coeff = 0.0;                     // Table 5.1: entropy coefficient
+  int optim_epochs = 10;                          // Table 5.1: optimisation epochs
+  double optim_stepsize = 3e-4;                   // Table 5.1: optimisation step size (Adam)
+  int optim_batch_size = 64;                      // Table 5.1: optimisation (mini)batch size
+  double gamma = 0.99;                            // Table 5.1: discount factor
+  double lambda = 0.95;                           // Table 5.1: GAE lambda ("advantage estimation")
+  PpoSchedule schedule = PpoSchedule::kLinear;    // Table 5.1: schedule (clip and step size)
   int64_t total_timesteps = int64_t{550} * 2048;  // 550 iterations (section 5.3)
   uint64_t seed = 0;  // initialisation, exploration noise and minibatch shuffling
 
-  AdamConfig adam;                // beta1 0.9, beta2 0.999, epsilon 1e-8 (MpiAdam)
+  AdamConfig adam;                  // beta1 0.9, beta2 0.999, epsilon 1e-8 (MpiAdam)
   RunningMeanStdConfig normalizer;  // Baselines: prior 1e-2, variance floor 1e-2, clip 5
 };
 

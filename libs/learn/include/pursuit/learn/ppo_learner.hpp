@@ -24,7 +24,6 @@
 // Not thread-safe: acting and learning reuse preallocated buffers.
 
 #include <Eigen/Dense>
-
 #include <cstdint>
 #include <iosfwd>
 #include <random>
@@ -48,21 +47,21 @@ struct PpoActResult {
 };
 
 struct PpoUpdateStats {
-  int64_t iteration = 0;         // 1 for the first update
-  int steps = 0;                 // steps in the batch
-  int segments = 0;              // episode segments in the batch
-  int minibatches = 0;           // Adam steps taken
-  double multiplier = 1.0;       // schedule multiplier used
-  double stepsize = 0.0;         // Adam step size used
-  double clip_param = 0.0;       // clip epsilon used
-  double policy_loss = 0.0;      // clipped surrogate loss after the update
-  double entropy_penalty = 0.0;  // -entropy_coeff * entropy
-  double value_loss = 0.0;       // mean (V - R)^2 after the update
-  double entropy = 0.0;          // policy entropy after the update
-  double kl = 0.0;               // mean KL(old || new), exact for the diagonal Gaussian
-  double approx_kl = 0.0;        // mean (old log-prob - new log-prob)
-  double clip_fraction = 0.0;    // fraction of samples with |ratio - 1| > clip
-  double mean_reward = 0.0;      // mean reward per step in the batch
+  int64_t iteration = 0;            // 1 for the first update
+  int steps = 0;                    // steps in the batch
+  int segments = 0;                 // episode segments in the batch
+  int minibatches = 0;              // Adam steps taken
+  double multiplier = 1.0;          // schedule multiplier used
+  double stepsize = 0.0;            // Adam step size used
+  double clip_param = 0.0;          // clip epsilon used
+  double policy_loss = 0.0;         // clipped surrogate loss after the update
+  double entropy_penalty = 0.0;     // -entropy_coeff * entropy
+  double value_loss = 0.0;          // mean (V - R)^2 after the update
+  double entropy = 0.0;             // policy entropy after the update
+  double kl = 0.0;                  // mean KL(old || new), exact for the diagonal Gaussian
+  double approx_kl = 0.0;           // mean (old log-prob - new log-prob)
+  double clip_fraction = 0.0;       // fraction of samples with |ratio - 1| > clip
+  double mean_reward = 0.0;         // mean reward per step in the batch
   double explained_variance = 0.0;  // of the acting-time values for the value targets
 };
 

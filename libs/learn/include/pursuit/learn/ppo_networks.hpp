@@ -26,7 +26,6 @@
 // Not thread-safe: forward passes reuse internal buffers so steady-state calls do not allocate.
 
 #include <Eigen/Dense>
-
 #include <cstdint>
 #include <iosfwd>
 #include <vector>
@@ -36,8 +35,8 @@
 namespace pursuit::learn {
 
 struct PpoNetworkShape {
-  int observation_size = 49;            // thesis: 32 vision pixels + 8 angles + 8 targets + speed
-  int action_size = 8;                  // direct agent: 8 joints; indirect: 1 or 3
+  int observation_size = 49;  // thesis: 32 vision pixels + 8 angles + 8 targets + speed
+  int action_size = 8;        // direct agent: 8 joints; indirect: 1 or 3
   std::vector<int> hidden_sizes = {64, 64};  // MlpPolicy hid_size 64, num_hid_layers 2
 };
 
@@ -109,8 +108,8 @@ class PpoNetworksT {
   void Initialise(uint64_t seed);
   void Forward(const std::vector<Layer>& layers, const Eigen::Ref<const MatrixC>& x,
                Workspace& ws) const;
-  void Backward(const std::vector<Layer>& layers, const Eigen::Ref<const MatrixC>& x,
-                Workspace& ws, Vector& grad) const;
+  void Backward(const std::vector<Layer>& layers, const Eigen::Ref<const MatrixC>& x, Workspace& ws,
+                Vector& grad) const;
   const Vector& ForwardSingle(const std::vector<Layer>& layers, const Eigen::Ref<const Vector>& x,
                               Workspace& ws) const;
 
@@ -122,9 +121,9 @@ class PpoNetworksT {
   Vector params_;
   Workspace policy_ws_;
   Workspace value_ws_;
-  MatrixC z_;        // standardised action residuals, action_size x n
+  MatrixC z_;  // standardised action residuals, action_size x n
   Vector log_probs_;
-  Vector coeff_;     // dL/dlogp per sample
+  Vector coeff_;  // dL/dlogp per sample
 };
 
 using PpoNetworks = PpoNetworksT<float>;

@@ -16,7 +16,6 @@
 //   R_t = A_t + V_t (the value target).
 
 #include <Eigen/Dense>
-
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -82,9 +81,8 @@ class PpoRolloutBuffer {
     for (size_t s = 0; s < segments_.size(); ++s) {
       const PpoSegment& seg = segments_[s];
       if (seg.end == PpoSegmentEnd::kTerminal) continue;
-      out[s] = seg.next_observation.size() > 0
-                   ? static_cast<double>(value_of(seg.next_observation))
-                   : values_[static_cast<size_t>(seg.steps.back())];
+      out[s] = seg.next_observation.size() > 0 ? static_cast<double>(value_of(seg.next_observation))
+                                               : values_[static_cast<size_t>(seg.steps.back())];
     }
     return out;
   }

@@ -7,7 +7,6 @@
 // Not synchronised: the owner (e.g. WfnnLearner) guards it.
 
 #include <Eigen/Dense>
-
 #include <cstddef>
 #include <random>
 #include <vector>

@@ -8,7 +8,6 @@
 // Mean and 1/std are cached after every Update so normalising costs one fused multiply-add.
 
 #include <Eigen/Dense>
-
 #include <iosfwd>
 
 namespace pursuit::learn {
@@ -42,8 +41,7 @@ class RunningMeanStd {
                      const Eigen::MatrixBase<OutDerived>& out) const {
     const auto c = config_.clip;
     auto& o = const_cast<Eigen::MatrixBase<OutDerived>&>(out);
-    o = ((x.template cast<double>().array().colwise() - mean_.array()).colwise() *
-         inv_std_.array())
+    o = ((x.template cast<double>().array().colwise() - mean_.array()).colwise() * inv_std_.array())
             .cwiseMax(-c)
             .cwiseMin(c)
             .matrix()

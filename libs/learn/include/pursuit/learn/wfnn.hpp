@@ -39,6 +39,7 @@
 #include <mutex>
 #include <random>
 #include <string>
+#include <string_view>
 
 #include "pursuit/learn/mlp.hpp"
 #include "pursuit/learn/policy.hpp"
@@ -48,8 +49,8 @@
 
 namespace pursuit::learn {
 
-inline constexpr char kWfnnAlgorithm[] = "wfnn";
-inline constexpr char kWfnnMagic[] = "pursuit-wfnn";
+inline constexpr std::string_view kWfnnAlgorithm = "wfnn";
+inline constexpr std::string_view kWfnnMagic = "pursuit-wfnn";
 inline constexpr uint32_t kWfnnFormatVersion = 1;
 
 struct WfnnTrainStats {
@@ -61,11 +62,11 @@ struct WfnnTrainStats {
 class WfnnLearner final : public Policy {
  public:
   // Throws core::ConfigError listing every problem of an invalid config.
-  explicit WfnnLearner(WfnnConfig config = {});
+  explicit WfnnLearner(const WfnnConfig& config = {});
   WfnnLearner(const WfnnLearner&) = delete;
   WfnnLearner& operator=(const WfnnLearner&) = delete;
 
-  std::string Name() const override { return kWfnnAlgorithm; }
+  std::string Name() const override { return std::string(kWfnnAlgorithm); }
   int ObservationSize() const override { return config_.state_size; }
   int ActionSize() const override { return config_.action_size; }
   // Greedy wire of the acting copy, plus N(0, exploration_std) noise clipped to the bounds while

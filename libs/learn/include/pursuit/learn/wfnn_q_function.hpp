@@ -16,7 +16,6 @@
 // copies share one implementation.
 
 #include <Eigen/Dense>
-
 #include <random>
 
 #include "pursuit/learn/mlp.hpp"
@@ -57,9 +56,10 @@ class WfnnQFunction {
   int Wires() const { return wires_; }
   int OutputSize() const { return wires_ * (action_size_ + 1); }
 
-  // A freshly initialised network: weights uniform +-1/sqrt(fan_in); the wires' action biases
-  // are spread over the action range (evenly over [-0.8, 0.8] for one action dimension, uniform
-  // in [-0.8, 0.8]^m otherwise, before tanh) so that the wires start at distinct actions.
+  // A freshly initialised network: weights uniform +-1/sqrt(fan_in); the wires' action output
+  // biases are set to atanh(v) so that the initial normalised wire actions are spread at v evenly
+  // over [-0.8, 0.8] (one action dimension) or uniform in [-0.8, 0.8]^m, i.e. the wires start at
+  // distinct actions across the range; value biases start at 0.
   Mlp MakeNetwork(std::mt19937_64& rng) const;
 
   // (observation - offset) / scale, row-wise; non-finite observation values are read as the

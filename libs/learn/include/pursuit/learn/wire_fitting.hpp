@@ -36,11 +36,11 @@ struct WireFitParams {
 };
 
 struct WireFitEvaluation {
-  double value = 0.0;         // Q(u)
-  int best = 0;               // index of the highest q (lowest index on ties)
-  Eigen::VectorXd d_values;   // dQ/dq_i, n
-  Matrix d_wire_actions;      // dQ/du_i, n x m
-  Eigen::VectorXd d_action;   // dQ/du, m
+  double value = 0.0;        // Q(u)
+  int best = 0;              // index of the highest q (lowest index on ties)
+  Eigen::VectorXd d_values;  // dQ/dq_i, n
+  Matrix d_wire_actions;     // dQ/du_i, n x m
+  Eigen::VectorXd d_action;  // dQ/du, m
 };
 
 // Index of the highest value, the lowest index on ties. Throws std::invalid_argument when empty.
