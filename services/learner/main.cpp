@@ -1,6 +1,7 @@
 // pursuit-learner: hosts policies, answers observations with actions in batches, receives
 // pooled experience.
 #include "pursuit/services/learner_service.hpp"
+#include "pursuit/services/experiment.hpp"
 #include "pursuit/services/main_support.hpp"
 
 int main(int argc, char** argv) {
@@ -11,8 +12,20 @@ int main(int argc, char** argv) {
   LearnerOptions options;
   app.add_option("--behaviour", options.behaviours,
                  "policy to host (repeatable; default: every built-in policy)");
+  std::string experiment;
+  app.add_option("--experiment", experiment,
+                 "experiment YAML whose `learner` section configures the learning behaviour");
+  std::vector<std::string> sets;
+  app.add_option("--set", sets, "override a key of the experiment (repeatable)");
   CLI11_PARSE(app, argc, argv);
   options.service_id = flags.id;
+  if (!experiment.empty()) {
+    const int rc = GuardedMain("pursuit-learner", [&] {
+      options.learning = LoadExperiment(experiment, sets).learner;
+      return 0;
+    });
+    if (rc != 0) return rc;
+  }
   return RunServiceMain("pursuit-learner", flags, [&](pursuit::transport::Participant& p) {
     return std::make_unique<LearnerService>(p, options);
   });

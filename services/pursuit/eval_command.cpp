@@ -16,7 +16,7 @@
 namespace pursuit::cli {
 
 void AddEvalOptions(CLI::App& cmd, EvalArgs& args) {
-  cmd.add_option("--policy", args.policy, "built-in controller (tpm, proportional)")->required();
+  cmd.add_option("--policy", args.policy, "built-in controller (proportional, tpm, wfnn = untrained) or checkpoint path")->required();
   cmd.add_option("--scenario", args.scenario, "scenario name (head/static, head/swing)")
       ->required();
   cmd.add_option("--episodes", args.episodes, "episodes per repeat")->check(CLI::Range(1, 1000000));
@@ -42,7 +42,7 @@ int RunEval(EvalArgs& args) {
     core::SetupLogging(args.flags.log_level);
     // Check names here, before any process starts, with the accepted values in the message.
     sim::DefaultHeadScenario(args.scenario);
-    learn::MakePolicy(args.policy, {});
+    learn::LoadPolicy(args.policy, {}, learn::kHeadObservationSize, 1);
     std::string overrides;
     if (!args.experiment.empty()) {
       overrides = services::ScenarioOverrides(

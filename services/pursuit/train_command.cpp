@@ -48,6 +48,7 @@ int RunTrain(TrainArgs& args) {
       local.simulators = experiment.services.simulators;
       local.slots = experiment.services.slots;
       local.evaluator = !experiment.eval.scenarios.empty();
+      local.learner_args = {"--experiment", run.File("config.yaml")};
       children = services::StartLocalServices(local, domain, out + "/logs", args.flags.log_level);
       core::Logger("pursuit")->info("started {} local services on DDS domain {} (logs in {}/logs)",
                                     children.size(), domain, out);

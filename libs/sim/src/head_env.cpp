@@ -9,6 +9,7 @@
 #include "pursuit/sim/head_env.hpp"
 
 #include <cmath>
+#include <deque>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -111,6 +112,8 @@ struct HeadEnv::Impl {
   cv::RNG noise_rng;
   SensorReading reading;
   double command = 0.0;  // last clipped velocity command, rad/s
+  double applied = 0.0;  // the command the servo is executing (older by action_delay_steps)
+  std::deque<double> in_flight;  // commands sent but not yet reaching the servo
   double bearing_rad = 0.0;
   double target_x_px = 0.0;
   double dx_px = 0.0;
@@ -139,6 +142,8 @@ void HeadEnv::Reset(uint64_t seed) {
   m.noise_rng = cv::RNG(rng());
   m.world = std::make_unique<HeadWorld>(m.config, release);
   m.command = 0.0;
+  m.applied = 0.0;
+  m.in_flight.clear();
   m.reading = SensorReading{};
   m.Observe(/*first=*/true);
 }
@@ -154,7 +159,13 @@ StepOutcome HeadEnv::Step(std::span<const double> action) {
   Impl& m = *impl_;
   const double previous = m.command;
   m.command = ClipVelocityCommand(action[0], m.config.joint);
-  m.world->StepControl(m.command);
+  // A real head acts on a command a frame or more after the frame it was computed from.
+  m.in_flight.push_back(m.command);
+  if (static_cast<int>(m.in_flight.size()) > m.config.action_delay_steps) {
+    m.applied = m.in_flight.front();
+    m.in_flight.pop_front();
+  }
+  m.world->StepControl(m.applied);
   ++m.reading.step;
   m.Observe(/*first=*/false);
 

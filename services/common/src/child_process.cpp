@@ -94,7 +94,7 @@ std::vector<ChildProcess> StartLocalServices(const LocalServices& what, int doma
           {"--slots", std::to_string(what.slots)});
   }
   if (what.perception) start("pursuit-perception", "perception", {});
-  if (what.learner) start("pursuit-learner", "learner", {});
+  if (what.learner) start("pursuit-learner", "learner", what.learner_args);
   if (what.evaluator) start("pursuit-evaluator", "evaluator", {});
   return children;
 }

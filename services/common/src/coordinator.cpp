@@ -11,6 +11,7 @@
 #include "pursuit/core/seeding.hpp"
 #include "pursuit/msg/evalPubSubTypes.h"
 #include "pursuit/msg/experiencePubSubTypes.h"
+#include "pursuit/msg/learnerPubSubTypes.h"
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/episode_runner.hpp"
 #include "pursuit/services/report.hpp"
@@ -32,6 +33,26 @@ double SumOverLearners(const PeerDirectory& peers, const std::string& counter) {
 double LearnerTransitionsReceived(const PeerDirectory& peers) {
   return SumOverLearners(peers, "transitions_received");
 }
+// Asks the learner for a checkpoint of `behaviour` at `path` (it first pays its replay debt).
+nlohmann::json RequestCheckpoint(transport::Participant& participant, const std::string& client_id,
+                                 const std::string& behaviour, const std::string& path) {
+  transport::Requester<msg::CheckpointRequestPubSubType, msg::CheckpointReplyPubSubType> requester(
+      participant, "pursuit/learner/checkpoint", client_id);
+  if (!requester.WaitForService(std::chrono::seconds(15))) {
+    throw std::runtime_error("no learner answers checkpoint requests on the domain");
+  }
+  msg::CheckpointRequest request;
+  request.behaviour(behaviour);
+  request.path(path);
+  const auto reply = requester.Call(request, std::chrono::seconds(900));
+  if (!reply) throw std::runtime_error("the learner did not write checkpoint " + path + " in time");
+  if (reply->status() != 0) throw std::runtime_error("checkpoint " + path + ": " + reply->error());
+  return {{"path", reply->path()},
+          {"replay_updates", reply->updates()},
+          {"replay_transitions", reply->transitions()},
+          {"policy_version", reply->version()}};
+}
+
 }  // namespace
 
 void WaitForServices(const PeerDirectory& peers, const std::vector<std::string>& kinds,
@@ -206,16 +227,28 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
                            {"retried_attempts", counters.retried},
                            {"duplicates_dropped", counters.duplicates}};
 
+  std::string checkpoint;
+  if (IsLearningBehaviour(experiment.train.behaviour) && !stop) {
+    checkpoint = run.File("checkpoints/latest");
+    report["checkpoint"] =
+        RequestCheckpoint(participant, id + "-checkpoint", experiment.train.behaviour, checkpoint);
+    report["train_s"] = wall.Seconds();  // training ends when the replay debt is paid
+  }
+
   nlohmann::json eval = nlohmann::json::object();
   nlohmann::json eval_by_policy = nlohmann::json::object();
   for (const auto& policy : experiment.eval.policies) {
     for (const auto& scenario : experiment.eval.scenarios) {
       if (stop) break;
       log->info("evaluating {} on {}", policy, scenario);
+      // The trained behaviour is evaluated from its checkpoint, frozen.
+      const std::string spec =
+          policy == experiment.train.behaviour && !checkpoint.empty() ? checkpoint : policy;
       nlohmann::json result = RequestEvaluation(
-          participant, id + "-eval", policy, scenario, ScenarioOverrides(experiment, scenario),
+          participant, id + "-eval", spec, scenario, ScenarioOverrides(experiment, scenario),
           static_cast<uint32_t>(experiment.eval.episodes),
           static_cast<uint32_t>(experiment.eval.repeats), core::Mix64(experiment.seed + 1), 3600.0);
+      result["policy"] = policy;
       eval_by_policy[policy][scenario] = result;
       if (policy == experiment.eval.policies.front()) {
         nlohmann::json summary = result;

@@ -93,7 +93,8 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
         BuildHeadScenario(request.scenario(), request.scenario_yaml(), "scenario overrides");
     {
       std::lock_guard<std::mutex> lock(policy_mutex_);
-      policy_ = learn::MakePolicy(request.policy(), HeadPolicyOptions(scenario));
+      policy_ = learn::LoadPolicy(request.policy(), HeadPolicyOptions(scenario),
+                                  learn::kHeadObservationSize, 1);
       policy_name_ = request.policy();
     }
     log->info("evaluating {} on {}: {} episodes x {} repeats", request.policy(),

@@ -85,11 +85,44 @@ void CheckPolicyName(const core::ConfigNode& node, const std::string& key,
                       "'; known policies: " + core::JoinNames(learn::BuiltInPolicies()));
 }
 
+void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w) {
+  n.RejectUnknownKeys({"wires", "hidden", "learning_rate", "gamma", "smoothing", "epsilon",
+                       "update", "advantage_k_per_second", "exploration_std", "replay_capacity",
+                       "publish_every", "target_sync_every", "seed", "state_scale",
+                       "state_offset"});
+  w.wires = n.GetInt("wires", w.wires, 1, 256);
+  w.hidden = n.GetInt("hidden", w.hidden, 1, 4096);
+  w.learning_rate = n.GetDouble("learning_rate", w.learning_rate, 1e-9, 10.0);
+  w.gamma = n.GetDouble("gamma", w.gamma, 0.0, 0.9999);
+  w.smoothing = n.GetDouble("smoothing", w.smoothing, 0.0, 100.0);
+  w.epsilon = n.GetDouble("epsilon", w.epsilon, 1e-12, 1.0);
+  const std::string update = n.GetChoice("update", "q", {"q", "advantage"});
+  w.update = update == "advantage" ? learn::WfnnUpdate::kAdvantage : learn::WfnnUpdate::kQ;
+  w.advantage_k_per_second =
+      n.GetDouble("advantage_k_per_second", w.advantage_k_per_second, 1e-6, 1e6);
+  w.exploration_std = n.GetDouble("exploration_std", w.exploration_std, 0.0, 100.0);
+  w.replay_capacity = n.GetInt("replay_capacity", w.replay_capacity, 1, 100000000);
+  w.publish_every = n.GetInt("publish_every", w.publish_every, 1, 1000000);
+  w.target_sync_every = n.GetInt("target_sync_every", w.target_sync_every, 0, 1000000);
+  w.seed = static_cast<uint64_t>(n.GetInt("seed", static_cast<int>(w.seed), 0, 2147483647));
+  w.state_scale = n.GetDoubleList("state_scale", w.state_scale);
+  w.state_offset = n.GetDoubleList("state_offset", w.state_offset);
+  if (w.state_scale.size() != 5 || w.state_offset.size() != 5) {
+    n.Problems().Add(n.Where("state_scale") +
+                     ": state_scale and state_offset need 5 values (theta, theta_dot, x, dx, "
+                     "visible)");
+  }
+}
+
 }  // namespace
 
+bool IsLearningBehaviour(const std::string& behaviour) { return behaviour == "wfnn"; }
+
 void ApplyHeadScenario(const core::ConfigNode& n, sim::HeadScenarioConfig& c) {
-  n.RejectUnknownKeys({"control_hz", "physics_substeps", "episode_s", "target_radius_m", "camera",
-                       "joint", "pendulum", "hand", "board", "reward"});
+  n.RejectUnknownKeys({"control_hz", "physics_substeps", "episode_s", "action_delay_steps",
+                       "target_radius_m", "camera", "joint", "pendulum", "hand", "board",
+                       "reward"});
+  c.action_delay_steps = n.GetInt("action_delay_steps", c.action_delay_steps, 0, 100);
   c.control_hz = n.GetDouble("control_hz", c.control_hz, 1.0, 1000.0);
   c.physics_substeps = n.GetInt("physics_substeps", c.physics_substeps, 1, 100);
   c.episode_s = n.GetDouble("episode_s", c.episode_s, 0.1, 3600.0);
@@ -129,7 +162,7 @@ std::string ScenarioOverrides(const Experiment& experiment, const std::string& s
 Experiment LoadExperiment(const std::string& file, const std::vector<std::string>& overrides) {
   core::ConfigNode root = core::ConfigNode::LoadFile(file);
   for (const auto& o : overrides) root.ApplyOverride(o);
-  root.RejectUnknownKeys({"name", "seed", "train", "eval", "services", "scenarios"});
+  root.RejectUnknownKeys({"name", "seed", "train", "eval", "services", "learner", "scenarios"});
 
   Experiment e;
   e.source_file = file;
@@ -164,6 +197,13 @@ Experiment LoadExperiment(const std::string& file, const std::vector<std::string
   e.services.wait_for_services_s =
       services.GetDouble("wait_for_services_s", e.services.wait_for_services_s, 1.0, 3600.0);
 
+  const auto learner = root.Child("learner");
+  learner.RejectUnknownKeys({"replay_ratio", "min_replay", "wfnn"});
+  e.learner.replay_ratio = learner.GetDouble("replay_ratio", e.learner.replay_ratio, 0.0, 1000.0);
+  e.learner.min_replay = learner.GetInt("min_replay", e.learner.min_replay, 1, 100000000);
+  e.learner.wfnn.seed = e.seed;  // unless the wfnn section sets its own
+  ApplyWfnn(learner.Child("wfnn"), e.learner.wfnn);
+
   const auto scenarios = root.Child("scenarios");
   for (const auto& name : scenarios.Keys()) {
     CheckScenarioName(scenarios, name, name);
@@ -173,6 +213,12 @@ Experiment LoadExperiment(const std::string& file, const std::vector<std::string
     e.scenario_yaml[name] = node.Dump();
   }
   root.Problems().ThrowIfAny();
+  // The learner acts at the training scenario's rate, within its joint's velocity ceiling.
+  const auto train_scenario = BuildHeadScenario(
+      e.train.scenario, ScenarioOverrides(e, e.train.scenario), file + ": scenarios");
+  e.learner.wfnn.control_period_s = 1.0 / train_scenario.control_hz;
+  e.learner.wfnn.action_low = {-train_scenario.joint.max_velocity};
+  e.learner.wfnn.action_high = {train_scenario.joint.max_velocity};
   e.effective_yaml = root.Dump() + "\n";
   return e;
 }

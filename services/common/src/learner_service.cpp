@@ -1,7 +1,11 @@
 #include "pursuit/services/learner_service.hpp"
 
 #include <cmath>
+#include <filesystem>
 
+#include "pursuit/core/atomic_file.hpp"
+#include "pursuit/core/clock.hpp"
+#include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/learn/policy_registry.hpp"
 #include "pursuit/services/experiment.hpp"
@@ -21,23 +25,120 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
                             OnObservations(std::move(batch));
                           }),
       experience_reader_(participant, topics::kExperience, Purpose::kExperience,
-                         [this](msg::Experience&& e) {
-                           std::lock_guard<std::mutex> lock(seen_mutex_);
-                           for (const auto& t : e.transitions()) {
-                             if (!seen_transitions_.emplace(t.episode_id(), t.attempt(), t.step())
-                                      .second) {
-                               ++duplicate_transitions_;
-                             }
-                           }
-                           transitions_ += e.transitions().size();
-                           ++experience_batches_;
-                         }),
+                         [this](msg::Experience&& e) { OnExperience(std::move(e)); }),
       status_(participant, ServiceIdentity{id_, "learner", 0}, [this] { return CountersNow(); }) {
+  learning_ = options.learning;
   const auto& names = options.behaviours.empty() ? learn::BuiltInPolicies() : options.behaviours;
   for (const auto& b : names) {
     learn::MakePolicy(b, {});  // throws UsageError for an unknown name, before we go live
     behaviours_.insert(b);
   }
+  if (behaviours_.count("wfnn") != 0) {
+    wfnn_ = std::make_shared<learn::WfnnLearner>(learning_.wfnn);
+    trainer_ = std::thread([this] { TrainLoop(); });
+  }
+  checkpoints_ = std::make_unique<
+      transport::Replier<msg::CheckpointRequestPubSubType, msg::CheckpointReplyPubSubType>>(
+      participant, "pursuit/learner/checkpoint",
+      [this](const msg::CheckpointRequest& r) { return WriteCheckpoint(r); });
+}
+
+LearnerService::~LearnerService() {
+  Stop();
+  checkpoints_.reset();
+  train_cv_.notify_all();
+  if (trainer_.joinable()) trainer_.join();
+}
+
+void LearnerService::OnExperience(msg::Experience&& e) {
+  size_t added = 0;
+  {
+    std::lock_guard<std::mutex> lock(seen_mutex_);
+    for (const auto& t : e.transitions()) {
+      if (!seen_transitions_.emplace(t.episode_id(), t.attempt(), t.step()).second) {
+        ++duplicate_transitions_;
+        continue;
+      }
+      if (wfnn_ && static_cast<int>(t.observation().size()) == wfnn_->ObservationSize() &&
+          static_cast<int>(t.action().size()) == wfnn_->ActionSize() &&
+          t.next_observation().size() == t.observation().size()) {
+        const auto vec = [](const std::vector<float>& v) {
+          Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+          for (size_t i = 0; i < v.size(); ++i) out(static_cast<Eigen::Index>(i)) = v[i];
+          return out;
+        };
+        if (wfnn_->Add(vec(t.observation()), vec(t.action()), t.reward(),
+                       vec(t.next_observation()), t.terminated())) {
+          ++added;
+        }
+      }
+    }
+    transitions_ += e.transitions().size();
+    ++experience_batches_;
+  }
+  if (added > 0) {
+    std::lock_guard<std::mutex> lock(train_mutex_);
+    updates_owed_ += learning_.replay_ratio * static_cast<double>(added);
+    train_cv_.notify_all();
+  }
+}
+
+void LearnerService::TrainLoop() {
+  constexpr int kChunk = 64;  // updates between checks of the stop flag and the debt
+  while (!StopRequested()) {
+    int n = 0;
+    {
+      std::unique_lock<std::mutex> lock(train_mutex_);
+      train_cv_.wait_for(lock, std::chrono::milliseconds(100), [this] {
+        return StopRequested() ||
+               (updates_owed_ >= 1.0 &&
+                static_cast<int>(wfnn_->ReplaySize()) >= learning_.min_replay);
+      });
+      if (StopRequested()) return;
+      if (updates_owed_ < 1.0 || static_cast<int>(wfnn_->ReplaySize()) < learning_.min_replay) {
+        continue;
+      }
+      n = static_cast<int>(std::min<double>(kChunk, updates_owed_));
+    }
+    const auto stats = wfnn_->TrainSteps(n);
+    updates_ += static_cast<uint64_t>(stats.updates);
+    std::lock_guard<std::mutex> lock(train_mutex_);
+    updates_owed_ -= n;
+    train_cv_.notify_all();
+  }
+}
+
+msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointRequest& request) {
+  msg::CheckpointReply reply;
+  try {
+    if (request.behaviour() != "wfnn" || !wfnn_) {
+      throw core::UsageError("learner " + id_ + " has no learning behaviour '" +
+                             request.behaviour() + "'; it hosts: wfnn");
+    }
+    // Pay the replay debt first, so the checkpoint reflects every transition received.
+    {
+      std::unique_lock<std::mutex> lock(train_mutex_);
+      train_cv_.wait_for(lock, std::chrono::seconds(600), [this] {
+        return StopRequested() || updates_owed_ < 1.0 ||
+               static_cast<int>(wfnn_->ReplaySize()) < learning_.min_replay;
+      });
+    }
+    wfnn_->Publish();
+    const std::filesystem::path path(request.path());
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    core::WriteFileAtomic(request.path(), wfnn_->Serialize());
+    reply.status(0);
+    reply.path(request.path());
+    reply.updates(wfnn_->UpdateCount());
+    reply.transitions(wfnn_->ReplaySize());
+    reply.version(wfnn_->Version());
+    core::Logger("learner")->info("checkpoint {} written: {} updates, {} transitions",
+                                  request.path(), wfnn_->UpdateCount(), wfnn_->ReplaySize());
+  } catch (const std::exception& e) {
+    reply.status(1);
+    reply.error(e.what());
+  }
+  return reply;
 }
 
 Counters LearnerService::CountersNow() const {
@@ -45,12 +146,16 @@ Counters LearnerService::CountersNow() const {
           {"batches", static_cast<double>(batches_.load())},
           {"transitions_received", static_cast<double>(transitions_.load())},
           {"experience_batches", static_cast<double>(experience_batches_.load())},
-          {"duplicate_transitions", static_cast<double>(duplicate_transitions_.load())}};
+          {"duplicate_transitions", static_cast<double>(duplicate_transitions_.load())},
+          {"replay_updates", static_cast<double>(updates_.load())},
+          {"replay_size", wfnn_ ? static_cast<double>(wfnn_->ReplaySize()) : 0.0},
+          {"policy_version", wfnn_ ? static_cast<double>(wfnn_->Version()) : 0.0}};
 }
 
 learn::Policy& LearnerService::PolicyFor(const std::string& behaviour,
                                          const std::string& calibration_key,
                                          const msg::EpisodeCommand& command) {
+  if (behaviour == "wfnn" && wfnn_) return *wfnn_;  // one network for every env
   const std::string key = behaviour + "\n" + calibration_key;
   auto it = policies_.find(key);
   if (it == policies_.end()) {

@@ -164,3 +164,23 @@ TEST(HeadEnv, InvalidActionsThrowAndChangeNothing) {
 
 }  // namespace
 }  // namespace pursuit::sim
+
+namespace pursuit::sim {
+namespace {
+
+TEST(HeadEnv, ActionDelayHoldsCommandsBackByWholeSteps) {
+  HeadScenarioConfig c = DefaultHeadScenario("head/static");
+  c.action_delay_steps = 1;
+  c.camera.noise_std = 0.0;
+  HeadEnv env(c);
+  env.Reset(1);
+  const std::vector<double> go{1.0};
+  env.Step(go);
+  EXPECT_NEAR(env.Reading().proprioception[0], 0.0, 1e-9);  // the command has not arrived yet
+  EXPECT_DOUBLE_EQ(env.Reading().proprioception[1], 1.0);   // but it was sent
+  env.Step(go);
+  EXPECT_GT(env.Reading().proprioception[0], 0.01);  // now the joint moves
+}
+
+}  // namespace
+}  // namespace pursuit::sim

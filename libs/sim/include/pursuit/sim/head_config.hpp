@@ -76,6 +76,9 @@ struct HeadScenarioConfig {
   double control_hz = 15.0;
   int physics_substeps = 8;     // ODE steps per control step
   double episode_s = 12.0;      // episode length (truncation)
+  // Sensing/actuation delay: a command reaches the servo this many control steps after it was
+  // sent (the lag the real head has; lock-step simulation has none unless this is set).
+  int action_delay_steps = 0;
   double target_radius_m = 0.03;  // bullseye radius: 16 px wide at 0.64 m, the size of perception's template
   HeadCameraConfig camera;
   HeadJointConfig joint;

@@ -39,6 +39,7 @@ struct LocalServices {
   bool perception = true;
   bool learner = true;
   bool evaluator = true;
+  std::vector<std::string> learner_args;  // e.g. --experiment <run>/config.yaml
 };
 
 // Starts the services of `what` on `domain`, logs in `log_dir`/<service>.log.

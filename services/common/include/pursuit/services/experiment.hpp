@@ -10,6 +10,7 @@
 
 #include "pursuit/core/config_node.hpp"
 #include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/learn/wfnn_config.hpp"
 #include "pursuit/sim/head_config.hpp"
 
 namespace pursuit::services {
@@ -35,12 +36,21 @@ struct ServicesSection {
   double wait_for_services_s = 30.0;
 };
 
+// How a learner service trains its learning behaviours (WFNN) on pooled experience.
+struct LearnerSection {
+  learn::WfnnConfig wfnn;    // control period and action bounds follow the training scenario
+  double replay_ratio = 10;  // replay updates owed per transition received (seed 001: "replayed
+                             // repeatedly"); the learner trains until it has paid them
+  int min_replay = 200;      // no training before the buffer holds this many transitions
+};
+
 struct Experiment {
   std::string name;
   uint64_t seed = 1;
   TrainSection train;
   EvalSection eval;
   ServicesSection services;
+  LearnerSection learner;
   // Scenario overrides as YAML text, by scenario name; sent with every EpisodeCommand.
   std::map<std::string, std::string> scenario_yaml;
   std::string source_file;
@@ -60,6 +70,9 @@ void ApplyHeadScenario(const core::ConfigNode& node, sim::HeadScenarioConfig& co
 
 // Calibration of the hand-coded head controllers for a scenario's camera, joint and rate.
 learn::PolicyOptions HeadPolicyOptions(const sim::HeadScenarioConfig& scenario);
+
+// Names of the learning algorithms a learner trains (as opposed to fixed controllers).
+bool IsLearningBehaviour(const std::string& behaviour);
 
 // Scenario overrides of `experiment` for `scenario` ("" when none).
 std::string ScenarioOverrides(const Experiment& experiment, const std::string& scenario);

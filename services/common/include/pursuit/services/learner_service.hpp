@@ -4,9 +4,13 @@
 // Experience (every behaviour's), which learning policies will replay; hand-coded controllers
 // only count it. Policies are built on first use, calibrated for the scenario of the env's
 // EpisodeCommand. Actions are computed in the DDS callback that delivers the observations, for
-// all of them at once.
+// all of them at once. A learning behaviour (WFNN) adds every received transition, of any
+// behaviour, to its replay buffer and trains on its own thread; checkpoints are written on
+// request (topic pursuit/learner/checkpoint).
 
 #include <atomic>
+#include <condition_variable>
+#include <thread>
 #include <map>
 #include <mutex>
 #include <tuple>
@@ -18,7 +22,11 @@
 #include "pursuit/learn/policy.hpp"
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/msg/experiencePubSubTypes.h"
+#include "pursuit/learn/wfnn.hpp"
+#include "pursuit/msg/learnerPubSubTypes.h"
+#include "pursuit/services/experiment.hpp"
 #include "pursuit/services/service.hpp"
+#include "pursuit/transport/request_reply.hpp"
 #include "pursuit/services/status_board.hpp"
 
 namespace pursuit::services {
@@ -26,11 +34,13 @@ namespace pursuit::services {
 struct LearnerOptions {
   std::string service_id;
   std::vector<std::string> behaviours;  // hosted policies; empty: every built-in one
+  LearnerSection learning;               // how the learning behaviour (WFNN) trains
 };
 
 class LearnerService final : public Service {
  public:
   LearnerService(transport::Participant& participant, LearnerOptions options);
+  ~LearnerService() override;
   void Run() override;
 
  private:
@@ -40,6 +50,11 @@ class LearnerService final : public Service {
   learn::Policy& PolicyFor(const std::string& behaviour, const std::string& calibration_key,
                            const msg::EpisodeCommand& command);
   Counters CountersNow() const;
+  void OnExperience(msg::Experience&& experience);
+  // Replays while updates are owed (seed 001 Fig. 4: training is done "when convenient", on its
+  // own thread, never blocking action selection).
+  void TrainLoop();
+  msg::CheckpointReply WriteCheckpoint(const msg::CheckpointRequest& request);
 
   std::string id_;
   std::set<std::string> behaviours_;
@@ -56,11 +71,21 @@ class LearnerService final : public Service {
   // (episode, attempt, step) of every transition received: a second copy is counted, not used.
   std::set<std::tuple<uint64_t, uint32_t, uint32_t>> seen_transitions_;
   std::mutex seen_mutex_;
+  LearnerSection learning_;
+  std::shared_ptr<learn::WfnnLearner> wfnn_;  // the learning behaviour, shared by every env
+  std::mutex train_mutex_;
+  std::condition_variable train_cv_;
+  double updates_owed_ = 0.0;  // guarded by train_mutex_
+  std::atomic<uint64_t> updates_{0};
+  std::thread trainer_;
   transport::Writer<msg::ActionPubSubType> actions_out_;
   transport::Reader<msg::EpisodeCommandPubSubType> command_reader_;
   transport::Reader<msg::ObservationPubSubType> observation_reader_;
   transport::Reader<msg::ExperiencePubSubType> experience_reader_;
   StatusPublisher status_;
+  std::unique_ptr<
+      transport::Replier<msg::CheckpointRequestPubSubType, msg::CheckpointReplyPubSubType>>
+      checkpoints_;
 };
 
 }  // namespace pursuit::services

@@ -1,0 +1,35 @@
+# Seed 000: the active head learns to pursue by WFNN Q-learning, trained on swing targets only
+# (the swing-trained controller), then evaluated with learning off on both scenarios beside
+# the TPM and proportional baselines (the 2x2 study, with the other experiment of the pair).
+# A one-frame actuation delay gives the lag the real head has.
+name: head-swing-wfnn
+seed: 1
+train:
+  scenario: head/swing
+  behaviour: wfnn
+  episodes: 40            # 40 x 90 steps = 3600 steps, under the seed's "few minutes" at 15 Hz
+  episodes_per_batch: 4
+eval:
+  scenarios: [head/swing, head/static]
+  policies: [wfnn, tpm, proportional]
+  episodes: 6
+  repeats: 1
+services:
+  simulators: 2
+  slots: 2
+learner:
+  replay_ratio: 10        # replay updates per received transition
+  min_replay: 200
+  wfnn: {wires: 9, hidden: 30, learning_rate: 0.01, gamma: 0.9, smoothing: 0.01,
+         update: q, exploration_std: 0.3}
+scenarios:
+  head/swing:
+    episode_s: 6
+    action_delay_steps: 1
+    pendulum: {length_m: 1.6, distance_m: 0.64, amplitude_min_deg: 4, amplitude_max_deg: 8}
+    reward: {smooth_joint: 0.1, position: 1.0, target_velocity: 0.3}
+  head/static:
+    episode_s: 6
+    action_delay_steps: 1
+    hand: {hold_s: 2.0, bearings_deg: [-10, 8, -4, 10, -8, 3]}
+    reward: {smooth_joint: 0.1, position: 1.0, target_velocity: 0.3}
