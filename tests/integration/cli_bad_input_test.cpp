@@ -41,7 +41,7 @@ TEST(CliBadInput, EveryBadKeyIsReportedAtOnce) {
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find(path + ":4: train.behaviour: unknown policy 'pid'; known policies: "
-                                 "proportional, tpm"),
+                                 "proportional, tpm, wfnn"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find(path + ":5: train.episodes"), std::string::npos) << r.output;
@@ -64,7 +64,7 @@ TEST(CliBadInput, EvalUnknownScenarioAndPolicyListTheKnownOnes) {
       << r.output;
   r = RunCommand(Bin("pursuit") + " eval --policy pid --scenario head/swing --domain 143");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("known policies: proportional, tpm"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(known: proportional, tpm, wfnn)"), std::string::npos) << r.output;
 }
 
 TEST(CliBadInput, ExistingRunDirectoryIsNeverOverwritten) {
@@ -86,6 +86,50 @@ TEST(CliBadInput, EveryCommandHasHelp) {
     EXPECT_EQ(r.exit_code, 0) << cmd << "\n" << r.output;
     EXPECT_NE(r.output.find("--"), std::string::npos) << cmd;
   }
+}
+
+}  // namespace
+}  // namespace pursuit::testing
+
+#include "pursuit/learn/wfnn.hpp"
+
+namespace pursuit::testing {
+namespace {
+
+CommandResult EvalPolicy(const std::string& policy) {
+  return RunCommand(Bin("pursuit") + " eval --policy " + policy +
+                    " --scenario head/static --episodes 1 --domain 144");
+}
+
+TEST(CliBadInput, MissingCheckpointIsNamed) {
+  const auto r = EvalPolicy("/nonexistent/checkpoints/latest");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("'/nonexistent/checkpoints/latest' is neither a built-in controller "
+                          "(known: proportional, tpm, wfnn) nor an existing checkpoint file"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(CliBadInput, CheckpointOfAnotherAlgorithmIsRefused) {
+  const auto path = WriteFile(FreshDir("ppo-ckpt") + "/latest", std::string("PURSPPO\0xx", 10));
+  const auto r = EvalPolicy(path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("a ppo checkpoint"), std::string::npos) << r.output;
+  const auto junk = WriteFile(FreshDir("junk-ckpt") + "/latest", "hello");
+  EXPECT_NE(EvalPolicy(junk).output.find("not a Pursuit checkpoint"), std::string::npos);
+}
+
+TEST(CliBadInput, CheckpointOfAnotherStateSizeIsRefused) {
+  learn::WfnnConfig config;
+  config.state_size = 3;
+  config.state_offset = {0, 0, 0};
+  config.state_scale = {1, 1, 1};
+  const learn::WfnnLearner learner(config);
+  const auto path = WriteFile(FreshDir("size-ckpt") + "/latest", learner.Serialize());
+  const auto r = EvalPolicy(path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("checkpoint " + path), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3"), std::string::npos) << r.output;
 }
 
 }  // namespace
