@@ -29,7 +29,7 @@ add_executable(pursuit-coordinator coordinator/main.cpp pursuit/train_command.cp
 target_link_libraries(pursuit-coordinator PRIVATE pursuit::services pursuit::warnings)
 
 add_executable(pursuit pursuit/main.cpp pursuit/train_command.cpp pursuit/eval_command.cpp
-                       pursuit/status_command.cpp)
+                       pursuit/status_command.cpp pursuit/probe_command.cpp)
 target_link_libraries(pursuit PRIVATE pursuit::services pursuit::warnings)
 add_dependencies(pursuit pursuit-simulator pursuit-perception pursuit-learner pursuit-evaluator
                  pursuit-coordinator)

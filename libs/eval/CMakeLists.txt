@@ -2,7 +2,8 @@ add_library(pursuit_eval
   src/head_metrics.cpp
   src/lag.cpp
   src/summary.cpp
-  src/plot.cpp)
+  src/plot.cpp
+  src/probe.cpp)
 add_library(pursuit::eval ALIAS pursuit_eval)
 target_include_directories(pursuit_eval PUBLIC include)
 target_link_libraries(pursuit_eval

@@ -41,6 +41,20 @@ struct EvalArgs {
 void AddEvalOptions(CLI::App& cmd, EvalArgs& args);
 int RunEval(EvalArgs& args);
 
+struct ProbeArgs {
+  std::string policy;
+  std::string probe;
+  bool json = false;
+  bool attach = false;
+  bool domain_given = false;
+  std::string experiment;  // optional: the swing scenario's overrides (pendulum, camera, rate)
+  std::vector<std::string> sets;
+  std::string out;
+  services::CommonFlags flags;
+};
+void AddProbeOptions(CLI::App& cmd, ProbeArgs& args);
+int RunProbe(ProbeArgs& args);
+
 struct StatusArgs {
   bool json = false;
   double wait_s = 2.0;

@@ -15,11 +15,16 @@ int main(int argc, char** argv) {
                        train);
   cli::EvalArgs eval;
   cli::AddEvalOptions(*app.add_subcommand("eval", "evaluate a policy on a scenario"), eval);
+  cli::ProbeArgs probe;
+  cli::AddProbeOptions(
+      *app.add_subcommand("probe", "read a policy's implicit model out with synthetic states"),
+      probe);
   cli::StatusArgs status;
   cli::AddStatusOptions(*app.add_subcommand("status", "list the live services on a DDS domain"),
                         status);
   CLI11_PARSE(app, argc, argv);
   if (app.got_subcommand("train")) return cli::RunTrain(train);
   if (app.got_subcommand("eval")) return cli::RunEval(eval);
+  if (app.got_subcommand("probe")) return cli::RunProbe(probe);
   return cli::RunStatus(status);
 }

@@ -65,3 +65,39 @@ TEST(CliEval, JsonAnswerHasTheHeadMetrics) {
 
 }  // namespace
 }  // namespace pursuit::testing
+
+namespace pursuit::testing {
+namespace {
+
+TEST(CliProbe, EvaluatorAnswersWithCurveAndModelFits) {
+  const std::string dir = FreshDir("probe");
+  const std::string out = dir + "/answer.json";
+  const auto r = RunCommand(Bin("pursuit") +
+                            " probe --policy tpm --probe target-position --json --log-level warn "
+                            "--domain 145 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto json = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  for (const char* key : {"r_pendulum", "rmse_pendulum", "r_static", "rmse_static", "x",
+                          "acceleration", "pendulum", "static"}) {
+    EXPECT_TRUE(json.contains(key)) << key;
+  }
+  EXPECT_EQ(json["x"].size(), json["acceleration"].size());
+  // The static-target model of this probe is TPM's own response.
+  EXPECT_NEAR(json["r_static"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(json["rmse_static"].get<double>(), 0.0, 1e-9);
+  EXPECT_LT(json["r_pendulum"].get<double>(), 0.0);  // TPM moves towards a target, not with it
+  EXPECT_TRUE(std::filesystem::exists(dir + "/answer.png"));
+}
+
+TEST(CliProbe, UnknownProbeAndPolicyAreClearErrors) {
+  auto r = RunCommand(Bin("pursuit") + " probe --policy tpm --probe swing --domain 145");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("known probes: joint-position, target-position"), std::string::npos)
+      << r.output;
+  r = RunCommand(Bin("pursuit") + " probe --policy /no/such/ckpt --probe joint-position");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("nor an existing checkpoint file"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace pursuit::testing

@@ -3,7 +3,8 @@
 // the simulators of the domain, acting itself with the requested policy, frozen (no exploration,
 // no learning), and replies with seed 000's metrics aggregated over episodes and repeats, plus
 // the trace of the first episode for plots. Bad requests (unknown scenario or policy, zero
-// episodes) get an error reply that says what is accepted.
+// episodes) get an error reply that says what is accepted. Probes (pursuit/probe) feed synthetic
+// states to a policy and compare its response with a pendulum and a static-target model.
 
 #include <atomic>
 #include <memory>
@@ -33,6 +34,8 @@ class EvaluatorService final : public Service {
   void Run() override;  // the acting loop
 
   msg::EvalReport Handle(const msg::EvalRequest& request);
+  // Implicit-model probe: synthetic states straight to the policy, no simulation.
+  msg::EvalReport HandleProbe(const msg::ProbeRequest& request);
 
  private:
   Counters CountersNow() const;
@@ -54,6 +57,8 @@ class EvaluatorService final : public Service {
   StatusPublisher status_;
   std::unique_ptr<transport::Replier<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>>
       replier_;
+  std::unique_ptr<transport::Replier<msg::ProbeRequestPubSubType, msg::EvalReportPubSubType>>
+      probe_replier_;
 };
 
 }  // namespace pursuit::services

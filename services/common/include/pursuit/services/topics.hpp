@@ -11,6 +11,7 @@ inline constexpr const char* kReward = "pursuit/reward";
 inline constexpr const char* kExperience = "pursuit/experience";
 inline constexpr const char* kStatus = "pursuit/service_status";
 inline constexpr const char* kEvalService = "pursuit/eval";  // request/reply pair
+inline constexpr const char* kProbeService = "pursuit/probe";
 
 // The actor name for episodes that any learner hosting the behaviour answers.
 inline constexpr const char* kLearnerActor = "learner";
