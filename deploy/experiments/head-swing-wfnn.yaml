@@ -7,7 +7,7 @@ seed: 1
 train:
   scenario: head/swing
   behaviour: wfnn
-  episodes: 40            # 40 x 90 steps = 3600 steps, under the seed's "few minutes" at 15 Hz
+  episodes: 80            # 80 x 90 steps = 7200 steps (8 minutes at 15 Hz)
   episodes_per_batch: 4
 eval:
   scenarios: [head/swing, head/static]
