@@ -99,6 +99,34 @@ coord::EpisodeKey KeyOf(const msg::Observation& m) { return {m.episode_id(), m.a
 coord::EpisodeKey KeyOf(const msg::Action& m) { return {m.episode_id(), m.attempt()}; }
 coord::EpisodeKey KeyOf(const msg::Reward& m) { return {m.episode_id(), m.attempt()}; }
 
+learn::Matrix ObservationRows(const std::vector<const msg::Observation*>& batch, int size) {
+  learn::Matrix input = learn::Matrix::Zero(static_cast<Eigen::Index>(batch.size()), size);
+  for (size_t i = 0; i < batch.size(); ++i) {
+    const auto& f = batch[i]->features();
+    const int n = std::min(size, static_cast<int>(f.size()));
+    for (int j = 0; j < n; ++j) input(static_cast<Eigen::Index>(i), j) = f[static_cast<size_t>(j)];
+  }
+  return input;
+}
+
+msg::Action MakeAction(const msg::Observation& obs, const learn::Matrix& actions, Eigen::Index row,
+                       const std::string& behaviour, uint32_t policy_version) {
+  msg::Action a;
+  a.env_id(obs.env_id());
+  a.episode_id(obs.episode_id());
+  a.attempt(obs.attempt());
+  a.step(obs.step());
+  a.behaviour(behaviour);
+  a.policy_version(policy_version);
+  a.frame_publish_ns(obs.frame_publish_ns());
+  std::vector<float> values(static_cast<size_t>(actions.cols()));
+  for (Eigen::Index j = 0; j < actions.cols(); ++j) {
+    values[static_cast<size_t>(j)] = static_cast<float>(actions(row, j));
+  }
+  a.values(std::move(values));
+  return a;
+}
+
 double Lookup(const coord::NamedValues& values, const std::string& name, double fallback) {
   for (const auto& [n, v] : values) {
     if (n == name) return v;

@@ -8,6 +8,7 @@
 #include "pursuit/eval/probe.hpp"
 #include "pursuit/eval/summary.hpp"
 #include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/head_trace.hpp"
 #include "pursuit/services/topics.hpp"
@@ -134,29 +135,12 @@ void EvaluatorService::Run() {
     batch.push_front(std::move(*first));
     std::lock_guard<std::mutex> lock(policy_mutex_);
     if (!policy_) continue;
-    learn::Matrix input(static_cast<Eigen::Index>(batch.size()), policy_->ObservationSize());
-    for (size_t i = 0; i < batch.size(); ++i) {
-      const auto& f = batch[i].features();
-      for (int j = 0; j < policy_->ObservationSize(); ++j) {
-        input(static_cast<Eigen::Index>(i), j) =
-            j < static_cast<int>(f.size()) ? f[static_cast<size_t>(j)] : 0.0;
-      }
-    }
-    const learn::Matrix out = policy_->Act(input);
-    for (size_t i = 0; i < batch.size(); ++i) {
-      msg::Action a;
-      a.env_id(batch[i].env_id());
-      a.episode_id(batch[i].episode_id());
-      a.attempt(batch[i].attempt());
-      a.step(batch[i].step());
-      a.behaviour(policy_name_);
-      a.frame_publish_ns(batch[i].frame_publish_ns());
-      std::vector<float> values(static_cast<size_t>(out.cols()));
-      for (Eigen::Index j = 0; j < out.cols(); ++j) {
-        values[static_cast<size_t>(j)] = static_cast<float>(out(static_cast<Eigen::Index>(i), j));
-      }
-      a.values(std::move(values));
-      actions_out_.Write(a);
+    std::vector<const msg::Observation*> rows;
+    for (const auto& o : batch) rows.push_back(&o);
+    const learn::Matrix out = policy_->Act(ObservationRows(rows, policy_->ObservationSize()));
+    for (size_t i = 0; i < rows.size(); ++i) {
+      actions_out_.Write(
+          MakeAction(*rows[i], out, static_cast<Eigen::Index>(i), policy_name_, policy_->Version()));
       ++actions_;
     }
   }

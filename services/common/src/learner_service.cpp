@@ -8,6 +8,7 @@
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/topics.hpp"
 
@@ -189,32 +190,11 @@ void LearnerService::ActOn(std::vector<msg::Observation>& batch) {
   }
   for (auto& [key, rows] : groups) {
     learn::Policy& policy = *group_policy[key];
-    learn::Matrix input(static_cast<Eigen::Index>(rows.size()), policy.ObservationSize());
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const auto& f = rows[i]->features();
-      for (int j = 0; j < policy.ObservationSize(); ++j) {
-        input(static_cast<Eigen::Index>(i), j) =
-            j < static_cast<int>(f.size()) ? f[static_cast<size_t>(j)] : 0.0;
-      }
-    }
-    const learn::Matrix out = policy.Act(input);
+    const learn::Matrix out = policy.Act(ObservationRows(rows, policy.ObservationSize()));
     ++batches_;
     for (size_t i = 0; i < rows.size(); ++i) {
-      const msg::Observation& obs = *rows[i];
-      msg::Action a;
-      a.env_id(obs.env_id());
-      a.episode_id(obs.episode_id());
-      a.attempt(obs.attempt());
-      a.step(obs.step());
-      a.behaviour(obs.behaviour());
-      a.policy_version(policy.Version());
-      a.frame_publish_ns(obs.frame_publish_ns());
-      std::vector<float> values(static_cast<size_t>(out.cols()));
-      for (Eigen::Index j = 0; j < out.cols(); ++j) {
-        values[static_cast<size_t>(j)] = static_cast<float>(out(static_cast<Eigen::Index>(i), j));
-      }
-      a.values(std::move(values));
-      actions_out_.Write(a);
+      actions_out_.Write(MakeAction(*rows[i], out, static_cast<Eigen::Index>(i),
+                                    rows[i]->behaviour(), policy.Version()));
       ++actions_;
     }
   }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pursuit/coord/transition_assembler.hpp"
+#include "pursuit/learn/policy.hpp"
 #include "pursuit/msg/control.h"
 #include "pursuit/msg/experience.h"
 #include "pursuit/sim/env.hpp"
@@ -35,6 +36,12 @@ msg::Transition ToMsg(const coord::Transition& transition);
 coord::EpisodeKey KeyOf(const msg::Observation& m);
 coord::EpisodeKey KeyOf(const msg::Action& m);
 coord::EpisodeKey KeyOf(const msg::Reward& m);
+
+// The policy input for a batch: one row per observation, `size` columns (missing values 0).
+learn::Matrix ObservationRows(const std::vector<const msg::Observation*>& batch, int size);
+// The action answering `obs`: row `row` of `actions`, stamped with the observation's header.
+msg::Action MakeAction(const msg::Observation& obs, const learn::Matrix& actions, Eigen::Index row,
+                       const std::string& behaviour, uint32_t policy_version);
 
 // Value of a named entry, or `fallback`.
 double Lookup(const coord::NamedValues& values, const std::string& name, double fallback);
