@@ -1,6 +1,7 @@
 #include "pursuit/services/coordinator.hpp"
 
 #include <chrono>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -150,6 +151,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   double reward_sum = 0.0;
   int iteration = 0;
   std::vector<std::vector<double>> curve;  // iteration, episodes, env_steps, mean reward
+  std::map<uint64_t, double> returns;      // committed episode id -> total reward
   const std::vector<std::string> columns{"iteration", "episodes", "env_steps", "mean_reward",
                                          "steps_per_s", "wall_s"};
 
@@ -169,6 +171,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
             published += end - start;
           }
           env_steps += ep.transitions.size();
+          returns[ep.key.episode_id] = ep.total_reward;
           batch_reward += ep.total_reward;
           reward_sum += ep.total_reward;
         }
@@ -216,6 +219,9 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   report["env_steps"] = env_steps;
   report["episodes"] = episodes_done;
   report["train_s"] = train_s;
+  // In episode-id order: the same run seed gives the same list however many simulators ran it.
+  report["episode_returns"] = nlohmann::json::array();
+  for (const auto& [episode, total] : returns) report["episode_returns"].push_back(total);
   const auto& counters = runner.Counters();
   report["transitions"] = {{"published", published.load()},
                            {"received_by_learners", LearnerTransitionsReceived(peers)},

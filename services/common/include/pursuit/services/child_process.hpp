@@ -4,6 +4,7 @@
 
 #include <sys/types.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ class ChildProcess {
   bool Running();
   // SIGTERM, wait up to `grace_s`, then SIGKILL. Returns the exit status (or -signal).
   int Stop(double grace_s = 5.0);
+  // Waits up to `timeout_s` for the process to end by itself; its exit status, or nullopt.
+  std::optional<int> Wait(double timeout_s);
+  // Sends `signal` (e.g. SIGKILL, SIGSTOP) without waiting.
+  void Signal(int signal);
 
  private:
   pid_t pid_ = -1;
