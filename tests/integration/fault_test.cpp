@@ -39,8 +39,18 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "146", "--out",
                       out, "--set", "train.episodes=12", "--set", "eval.scenarios=[]"},
                      out + "-train.log");
-  // Let episodes start on both simulators, then kill one of them without warning.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Once the first simulator runs episodes, kill it without warning.
+  const pid_t victim = services.processes[0].Pid();
+  bool running = false;
+  for (int i = 0; i < 100 && !running; ++i) {
+    const auto status = RunCommand(Bin("pursuit") + " status --domain 146 --json --wait 0.3");
+    const auto start = status.output.find('[');
+    if (start == std::string::npos) continue;
+    for (const auto& s : nlohmann::json::parse(status.output.substr(start))) {
+      running = running || (s["pid"] == victim && s["counters"]["steps"].get<double>() > 0);
+    }
+  }
+  ASSERT_TRUE(running) << "the simulator never started an episode";
   services.processes[0].Signal(SIGKILL);
   const auto rc = train.Wait(120.0);
   ASSERT_TRUE(rc.has_value());
