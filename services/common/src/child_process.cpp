@@ -27,7 +27,17 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
   args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
+  // The child learns who started it, so that it can end with its parent (see main_support).
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (std::strncmp(*e, "PURSUIT_PARENT_PID=", 19) != 0) env_strings.emplace_back(*e);
+  }
+  env_strings.push_back("PURSUIT_PARENT_PID=" + std::to_string(::getpid()));
+  std::vector<char*> env;
+  env.reserve(env_strings.size() + 1);
+  for (auto& e : env_strings) env.push_back(e.data());
+  env.push_back(nullptr);
+  const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
     throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));

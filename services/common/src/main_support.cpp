@@ -1,8 +1,11 @@
 #include "pursuit/services/main_support.hpp"
 
 #include <pthread.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 #include <signal.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
@@ -45,10 +48,22 @@ int GuardedMain(const std::string& program, const std::function<int()>& body) {
   }
 }
 
+namespace {
+// A service started by `pursuit train`/`eval` (which set PURSUIT_PARENT_PID) stops when that
+// process dies, even by SIGKILL, instead of lingering on the domain as an orphan.
+void EndWithParent() {
+  const char* parent = std::getenv("PURSUIT_PARENT_PID");
+  if (parent == nullptr) return;
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != static_cast<pid_t>(std::atoi(parent))) std::raise(SIGTERM);  // already gone
+}
+}  // namespace
+
 int RunServiceMain(const std::string& program, const CommonFlags& flags,
                    const std::function<std::unique_ptr<Service>(transport::Participant&)>& make) {
   return GuardedMain(program, [&] {
     core::SetupLogging(flags.log_level);
+    EndWithParent();
     std::atomic<Service*> running{nullptr};
     std::atomic<bool> stop_early{false};
     HandleStopSignals([&] {
