@@ -37,7 +37,9 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   const std::string out = FreshDir("fault-kill");
   Services services("146", out + "-logs", 2);
   ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "146", "--out",
-                      out, "--set", "train.episodes=12", "--set", "eval.scenarios=[]"},
+                      out, "--set", "train.episodes=8", "--set", "eval.scenarios=[]",
+                      // Long episodes: the kill lands while the victim is in the middle of one.
+                      "--set", "scenarios.head/swing.episode_s=60"},
                      out + "-train.log");
   // Once the first simulator runs episodes, kill it without warning.
   const pid_t victim = services.processes[0].Pid();
@@ -57,10 +59,10 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   ASSERT_EQ(*rc, 0);
   const auto report = ReadJson(out + "/report.json");
   const auto& t = report["transitions"];
-  EXPECT_EQ(report["episodes"], 12);
-  EXPECT_EQ(report["env_steps"], 12 * 180);
-  EXPECT_EQ(t["published"], 12 * 180);
-  EXPECT_EQ(t["received_by_learners"], 12 * 180);
+  EXPECT_EQ(report["episodes"], 8);
+  EXPECT_EQ(report["env_steps"], 8 * 900);
+  EXPECT_EQ(t["published"], 8 * 900);
+  EXPECT_EQ(t["received_by_learners"], 8 * 900);
   EXPECT_EQ(t["duplicates_at_learners"], 0);
   EXPECT_GE(t["retried_attempts"], 1);  // the killed simulator's episodes ran again elsewhere
 }

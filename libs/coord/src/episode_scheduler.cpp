@@ -77,10 +77,4 @@ std::vector<Assignment> EpisodeScheduler::ExpireLeases(double now_s) {
   return expired;
 }
 
-std::optional<Assignment> EpisodeScheduler::Running(uint32_t env_id) const {
-  auto it = running_.find(env_id);
-  if (it == running_.end()) return std::nullopt;
-  return it->second.assignment;
-}
-
 }  // namespace pursuit::coord

@@ -37,7 +37,6 @@ void RunDirectory::AppendMetrics(const std::vector<std::string>& columns,
                                  const std::vector<double>& values) {
   if (!metrics_.is_open()) {
     metrics_.open(File("metrics.csv"), std::ios::out | std::ios::trunc);
-    metric_columns_ = columns;
     for (size_t i = 0; i < columns.size(); ++i) metrics_ << (i ? "," : "") << columns[i];
     metrics_ << "\n";
   }

@@ -30,10 +30,6 @@ double SumOverLearners(const PeerDirectory& peers, const std::string& counter) {
   for (const auto& s : peers.Live("learner")) total += CounterValue(s, counter, 0);
   return total;
 }
-
-double LearnerTransitionsReceived(const PeerDirectory& peers) {
-  return SumOverLearners(peers, "transitions_received");
-}
 // Asks the learner for a checkpoint of `behaviour` at `path` (it first pays its replay debt).
 nlohmann::json RequestCheckpoint(transport::Participant& participant, const std::string& client_id,
                                  const std::string& behaviour, const std::string& path) {
@@ -209,7 +205,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   // Every committed transition must reach every learner: wait for their counters to catch up.
   const double expected = static_cast<double>(published.load()) * static_cast<double>(learners);
   const double receipt_until = core::MonotonicSeconds() + 10.0;
-  while (LearnerTransitionsReceived(peers) < expected && core::MonotonicSeconds() < receipt_until) {
+  while (SumOverLearners(peers, "transitions_received") < expected && core::MonotonicSeconds() < receipt_until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 
@@ -224,7 +220,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   for (const auto& [episode, total] : returns) report["episode_returns"].push_back(total);
   const auto& counters = runner.Counters();
   report["transitions"] = {{"published", published.load()},
-                           {"received_by_learners", LearnerTransitionsReceived(peers)},
+                           {"received_by_learners", SumOverLearners(peers, "transitions_received")},
                            {"duplicates_at_learners",
                             SumOverLearners(peers, "duplicate_transitions")},
                            {"learners", learners},

@@ -42,8 +42,6 @@ class EpisodeScheduler {
   // Re-queues episodes whose lease expired; returns the expired assignments.
   std::vector<Assignment> ExpireLeases(double now_s);
 
-  // The running attempt on `env_id`, if any.
-  std::optional<Assignment> Running(uint32_t env_id) const;
   size_t Pending() const { return queue_.size(); }
   size_t InFlight() const { return running_.size(); }
   size_t Slots() const { return slots_.size(); }

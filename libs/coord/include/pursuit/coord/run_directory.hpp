@@ -30,7 +30,6 @@ class RunDirectory {
  private:
   std::string path_;
   std::ofstream metrics_;
-  std::vector<std::string> metric_columns_;
 };
 
 // "runs/<experiment>-<YYYYmmdd-HHMMSS>"
