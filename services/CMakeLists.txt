@@ -12,6 +12,9 @@ add_library(pursuit_services STATIC
   common/src/perception_service.cpp
   common/src/report.cpp
   common/src/simulator_service.cpp
+  common/src/snake_scenario.cpp
+  common/src/snake_trace.cpp
+  common/src/evaluator_snake.cpp
   common/src/status_board.cpp)
 add_library(pursuit::services ALIAS pursuit_services)
 target_include_directories(pursuit_services PUBLIC common/include)

@@ -1,8 +1,10 @@
 add_library(pursuit_core
   src/atomic_file.cpp
+  src/checkpoint_store.cpp
   src/config_node.cpp
   src/logging.cpp
   src/seeding.cpp
+  src/sha256.cpp
   src/progress_bar.cpp)
 add_library(pursuit::core ALIAS pursuit_core)
 target_include_directories(pursuit_core PUBLIC include)

@@ -7,3 +7,13 @@ add_dependencies(pursuit_head_pipeline_bench pursuit)
 add_executable(pursuit_ppo_bench ppo_bench.cpp)
 target_link_libraries(pursuit_ppo_bench PRIVATE pursuit::learn benchmark::benchmark
   pursuit::warnings)
+
+# Snake baseline: gait-steer on SnakeEnv in-process; success rate, episode length and steps/s.
+add_executable(pursuit_snake_baseline_bench snake_baseline_bench.cpp)
+target_link_libraries(pursuit_snake_baseline_bench PRIVATE pursuit::learn pursuit::sim
+  pursuit::perception CLI11::CLI11 pursuit::warnings)
+
+# Checkpoint store: Save and LoadNewestValid of an N MiB learner part, MiB/s.
+add_executable(pursuit_checkpoint_store_bench checkpoint_store_bench.cpp)
+target_link_libraries(pursuit_checkpoint_store_bench PRIVATE pursuit::core CLI11::CLI11
+  pursuit::warnings)

@@ -50,9 +50,47 @@ void TransitionAssembler::AddReward(const EpisodeKey& key, uint32_t step, StepRe
   CheckComplete(key);
 }
 
+Transition TransitionAssembler::MakeTransition(const EpisodeKey& key, const Partial& p,
+                                               uint32_t t) {
+  const StepReward& r = p.rewards.at(t);
+  Transition tr;
+  tr.episode_id = key.episode_id;
+  tr.attempt = key.attempt;
+  tr.step = t;
+  tr.behaviour = p.actions.at(t).behaviour;
+  tr.observation = p.observations.at(t).features;
+  tr.action = p.actions.at(t).values;
+  tr.reward = r.reward;
+  tr.next_observation = p.observations.at(t + 1).features;
+  tr.terminated = r.terminated;
+  tr.truncated = r.truncated;
+  return tr;
+}
+
+void TransitionAssembler::Stream(const EpisodeKey& key, Partial& p) {
+  for (;;) {
+    const uint32_t t = p.streamed;
+    auto reward = p.rewards.find(t);
+    if (reward == p.rewards.end() || reward->second.status != 0 ||
+        p.actions.count(t) == 0 || p.observations.count(t) == 0 ||
+        p.observations.count(t + 1) == 0) {
+      return;
+    }
+    streamed_.push_back(MakeTransition(key, p, t));
+    ++p.streamed;
+  }
+}
+
+std::vector<Transition> TransitionAssembler::TakeStreamed() {
+  std::vector<Transition> out;
+  out.swap(streamed_);
+  return out;
+}
+
 void TransitionAssembler::CheckComplete(const EpisodeKey& key) {
   auto it = open_.find(key);
   Partial& p = it->second;
+  if (streaming_) Stream(key, p);
   if (!p.length) return;
   const uint32_t n = *p.length;
   const StepReward& last = p.rewards.at(n - 1);
@@ -74,19 +112,8 @@ void TransitionAssembler::CheckComplete(const EpisodeKey& key) {
   done.success = last.success;
   for (uint32_t t = 0; t < n; ++t) {
     const StepReward& r = p.rewards.at(t);
-    Transition tr;
-    tr.episode_id = key.episode_id;
-    tr.attempt = key.attempt;
-    tr.step = t;
-    tr.behaviour = p.actions.at(t).behaviour;
-    tr.observation = p.observations.at(t).features;
-    tr.action = p.actions.at(t).values;
-    tr.reward = r.reward;
-    tr.next_observation = p.observations.at(t + 1).features;
-    tr.terminated = r.terminated;
-    tr.truncated = r.truncated;
     done.total_reward += r.reward;
-    done.transitions.push_back(std::move(tr));
+    done.transitions.push_back(MakeTransition(key, p, t));
     done.rewards.push_back(r);
   }
   for (uint32_t t = 0; t <= n; ++t) done.observations.push_back(std::move(p.observations.at(t)));

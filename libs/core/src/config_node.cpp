@@ -101,6 +101,27 @@ ConfigNode ConfigNode::Child(const std::string& key) const {
   return {child, file_, Path(key), problems_};
 }
 
+std::vector<ConfigNode> ConfigNode::ChildList(const std::string& key) const {
+  std::vector<ConfigNode> out;
+  if (!Has(key)) return out;
+  const YAML::Node list = node_[key];
+  if (!list.IsSequence()) {
+    problems_->Add(Where(key) + ": expected a list of mappings");
+    return out;
+  }
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string path = Path(key) + "[" + std::to_string(i) + "]";
+    if (!list[i].IsMap()) {
+      const int line = list[i].Mark().line + 1;
+      problems_->Add(file_ + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                     path + ": expected a mapping");
+      continue;
+    }
+    out.emplace_back(list[i], file_, path, problems_);
+  }
+  return out;
+}
+
 std::vector<std::string> ConfigNode::Keys() const {
   std::vector<std::string> keys;
   if (!node_.IsMap()) return keys;

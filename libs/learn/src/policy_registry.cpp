@@ -5,16 +5,19 @@
 #include <sstream>
 
 #include "pursuit/core/errors.hpp"
+#include "pursuit/learn/ppo_learner.hpp"
 #include "pursuit/learn/wfnn.hpp"
 
 namespace pursuit::learn {
 
 const std::vector<std::string>& BuiltInPolicies() {
-  static const std::vector<std::string> kNames{"proportional", "tpm", "wfnn"};
+  static const std::vector<std::string> kNames{"gait-steer", "ppo", "proportional", "tpm", "wfnn"};
   return kNames;
 }
 
 std::unique_ptr<Policy> MakePolicy(const std::string& name, const PolicyOptions& options) {
+  if (name == "gait-steer") return std::make_unique<GaitSteerController>(options.snake);
+  if (name == "ppo") return std::make_unique<PpoLearner>(options.ppo);
   if (name == "tpm") {
     TpmConfig config;
     config.head = options.head;
@@ -37,14 +40,42 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, const PolicyOptions&
                          "'; known policies: " + core::JoinNames(BuiltInPolicies()));
 }
 
+namespace {
+
+std::string Plural(int n, const char* noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
+std::unique_ptr<Policy> LoadPpo(const std::string& spec, const std::string& data,
+                                int observation_size, int action_size) {
+  std::istringstream in(data);
+  std::unique_ptr<PpoLearner> learner;
+  try {
+    learner = PpoLearner::Load(in);
+  } catch (const core::UsageError& e) {
+    throw core::UsageError("checkpoint " + spec +
+                           " is a ppo checkpoint that cannot be loaded: " + e.what());
+  }
+  if (learner->ObservationSize() != observation_size || learner->ActionSize() != action_size) {
+    throw core::UsageError("checkpoint " + spec + ": a ppo checkpoint for " +
+                           Plural(learner->ObservationSize(), "observation") + " and " +
+                           Plural(learner->ActionSize(), "action") + ", but this scenario needs " +
+                           Plural(observation_size, "observation") + " and " +
+                           Plural(action_size, "action"));
+  }
+  learner->SetExploration(false);
+  return learner;
+}
+
+}  // namespace
+
 std::unique_ptr<Policy> LoadPolicy(const std::string& spec, const PolicyOptions& options,
                                    int observation_size, int action_size) {
   for (const auto& name : BuiltInPolicies()) {
     if (name == spec) return MakePolicy(spec, options);
   }
   if (!std::filesystem::is_regular_file(spec)) {
-    throw core::UsageError("policy '" + spec +
-                           "' is neither a built-in controller (known: " +
+    throw core::UsageError("policy '" + spec + "' is neither a built-in controller (known: " +
                            core::JoinNames(BuiltInPolicies()) +
                            ") nor an existing checkpoint file");
   }
@@ -52,11 +83,11 @@ std::unique_ptr<Policy> LoadPolicy(const std::string& spec, const PolicyOptions&
   std::stringstream bytes;
   bytes << in.rdbuf();
   const std::string data = bytes.str();
+  if (data.rfind("PURSPPO", 0) == 0) return LoadPpo(spec, data, observation_size, action_size);
   if (data.rfind(std::string(kWfnnMagic), 0) != 0) {
-    const std::string kind = data.rfind("PURSPPO", 0) == 0 ? "a ppo checkpoint"
-                                                           : "not a Pursuit checkpoint";
-    throw core::UsageError("checkpoint " + spec + ": " + kind +
-                           "; this scenario needs a wfnn checkpoint or a built-in controller");
+    throw core::UsageError("checkpoint " + spec +
+                           ": not a Pursuit checkpoint (neither a wfnn nor a ppo learner's); "
+                           "give a checkpoint file of a run or a built-in controller");
   }
   try {
     auto learner = WfnnLearner::Deserialize(data);

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "ppo_binary_io.hpp"
 #include "pursuit/core/errors.hpp"
@@ -15,13 +18,24 @@ namespace pursuit::learn {
 namespace {
 
 constexpr char kMagic[8] = {'P', 'U', 'R', 'S', 'P', 'P', 'O', '\0'};
-constexpr uint32_t kFormatVersion = 1;
+// Version 2 adds the configuration section "CONF" after the version; version 1 had none.
+constexpr uint32_t kFormatVersion = 2;
+constexpr uint32_t kConfiglessFormatVersion = 1;
+constexpr int32_t kMaxHiddenLayers = 64;
+// Refuse configurations whose networks would not fit in memory (corrupt sizes), before building.
+constexpr double kMaxParameters = 1e8;
 constexpr double kAdvantageStdFloor = 1e-8;
 
 const PpoConfig& Validated(const PpoConfig& config) {
   auto problems = ValidatePpoConfig(config);
   if (!problems.empty()) throw core::ConfigError(std::move(problems));
   return config;
+}
+
+std::string Join(const std::vector<int>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
+  return s + "]";
 }
 
 PpoNetworkShape ShapeOf(const PpoConfig& c) {
@@ -266,9 +280,142 @@ PpoUpdateStats PpoLearner::Update() {
   return stats;
 }
 
+namespace {
+
+// Magic and format version; returns the version (kConfiglessFormatVersion or kFormatVersion).
+uint32_t ReadHeader(std::istream& in) {
+  char magic[sizeof(kMagic)] = {};
+  in.read(magic, sizeof(magic));
+  if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) {
+    throw core::UsageError("PPO checkpoint: bad magic, this is not a PPO learner checkpoint");
+  }
+  const auto format = ppo_io::ReadPod<uint32_t>(in, "format version");
+  if (format != kFormatVersion && format != kConfiglessFormatVersion) {
+    throw core::UsageError("PPO checkpoint: format version " + std::to_string(format) +
+                           ", this build reads version " + std::to_string(kFormatVersion) +
+                           " (and version 1 into an existing learner)");
+  }
+  return format;
+}
+
+void WriteConfig(std::ostream& out, const PpoConfig& c) {
+  ppo_io::WriteTag(out, "CONF");
+  ppo_io::WritePod<int32_t>(out, c.observation_size);
+  ppo_io::WritePod<int32_t>(out, c.action_size);
+  ppo_io::WritePod<int32_t>(out, static_cast<int32_t>(c.hidden_sizes.size()));
+  for (int h : c.hidden_sizes) ppo_io::WritePod<int32_t>(out, h);
+  auto bounds = [](const std::vector<double>& v) {
+    return Eigen::VectorXd(
+        Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  };
+  ppo_io::WriteVector<double>(out, bounds(c.action_low));
+  ppo_io::WriteVector<double>(out, bounds(c.action_high));
+  ppo_io::WritePod<int32_t>(out, c.timesteps_per_batch);
+  ppo_io::WritePod<double>(out, c.clip_param);
+  ppo_io::WritePod<double>(out, c.entropy_coeff);
+  ppo_io::WritePod<int32_t>(out, c.optim_epochs);
+  ppo_io::WritePod<double>(out, c.optim_stepsize);
+  ppo_io::WritePod<int32_t>(out, c.optim_batch_size);
+  ppo_io::WritePod<double>(out, c.gamma);
+  ppo_io::WritePod<double>(out, c.lambda);
+  ppo_io::WritePod<int32_t>(out, static_cast<int32_t>(c.schedule));
+  ppo_io::WritePod<int64_t>(out, c.total_timesteps);
+  ppo_io::WritePod<uint64_t>(out, c.seed);
+  ppo_io::WritePod<double>(out, c.adam.beta1);
+  ppo_io::WritePod<double>(out, c.adam.beta2);
+  ppo_io::WritePod<double>(out, c.adam.epsilon);
+  ppo_io::WritePod<double>(out, c.normalizer.epsilon);
+  ppo_io::WritePod<double>(out, c.normalizer.min_variance);
+  ppo_io::WritePod<double>(out, c.normalizer.clip);
+}
+
+// The stored configuration, validated (ValidatePpoConfig) and with networks of a plausible size.
+PpoConfig ReadConfig(std::istream& in) {
+  ppo_io::ExpectTag(in, "CONF", "configuration");
+  PpoConfig c;
+  c.observation_size = ppo_io::ReadPod<int32_t>(in, "observation_size");
+  c.action_size = ppo_io::ReadPod<int32_t>(in, "action_size");
+  const auto layers = ppo_io::ReadPod<int32_t>(in, "hidden layer count");
+  if (layers < 0 || layers > kMaxHiddenLayers) {
+    throw core::UsageError("PPO checkpoint: implausible hidden layer count " +
+                           std::to_string(layers));
+  }
+  c.hidden_sizes.clear();
+  for (int32_t i = 0; i < layers; ++i) {
+    c.hidden_sizes.push_back(ppo_io::ReadPod<int32_t>(in, "hidden_sizes"));
+  }
+  if (c.action_size < 0 || c.action_size > (1 << 20)) {
+    throw core::UsageError("PPO checkpoint: implausible action_size " +
+                           std::to_string(c.action_size));
+  }
+  Eigen::VectorXd low, high;
+  ppo_io::ReadVector<double>(in, low, c.action_size, "action_low");
+  ppo_io::ReadVector<double>(in, high, c.action_size, "action_high");
+  c.action_low.assign(low.data(), low.data() + low.size());
+  c.action_high.assign(high.data(), high.data() + high.size());
+  c.timesteps_per_batch = ppo_io::ReadPod<int32_t>(in, "timesteps_per_batch");
+  c.clip_param = ppo_io::ReadPod<double>(in, "clip_param");
+  c.entropy_coeff = ppo_io::ReadPod<double>(in, "entropy_coeff");
+  c.optim_epochs = ppo_io::ReadPod<int32_t>(in, "optim_epochs");
+  c.optim_stepsize = ppo_io::ReadPod<double>(in, "optim_stepsize");
+  c.optim_batch_size = ppo_io::ReadPod<int32_t>(in, "optim_batch_size");
+  c.gamma = ppo_io::ReadPod<double>(in, "gamma");
+  c.lambda = ppo_io::ReadPod<double>(in, "lambda");
+  c.schedule = static_cast<PpoSchedule>(ppo_io::ReadPod<int32_t>(in, "schedule"));
+  c.total_timesteps = ppo_io::ReadPod<int64_t>(in, "total_timesteps");
+  c.seed = ppo_io::ReadPod<uint64_t>(in, "seed");
+  c.adam.beta1 = ppo_io::ReadPod<double>(in, "adam.beta1");
+  c.adam.beta2 = ppo_io::ReadPod<double>(in, "adam.beta2");
+  c.adam.epsilon = ppo_io::ReadPod<double>(in, "adam.epsilon");
+  c.normalizer.epsilon = ppo_io::ReadPod<double>(in, "normalizer.epsilon");
+  c.normalizer.min_variance = ppo_io::ReadPod<double>(in, "normalizer.min_variance");
+  c.normalizer.clip = ppo_io::ReadPod<double>(in, "normalizer.clip");
+
+  const auto problems = ValidatePpoConfig(c);
+  if (!problems.empty()) {
+    std::string message = "PPO checkpoint: invalid stored configuration:";
+    for (const auto& p : problems) message += " " + p + ";";
+    message.pop_back();
+    throw core::UsageError(message);
+  }
+  // Policy and value networks: every layer's weights and biases, twice, plus the log-stds.
+  double parameters = c.action_size;
+  int in_size = c.observation_size;
+  for (int h : c.hidden_sizes) {
+    parameters += 2.0 * (static_cast<double>(in_size) * h + h);
+    in_size = h;
+  }
+  parameters += static_cast<double>(in_size) * c.action_size + c.action_size + in_size + 1.0;
+  if (parameters > kMaxParameters) {
+    throw core::UsageError("PPO checkpoint: implausible network size (" +
+                           std::to_string(c.observation_size) + " observations, hidden " +
+                           Join(c.hidden_sizes) + ", " + std::to_string(c.action_size) +
+                           " actions): corrupt file?");
+  }
+  return c;
+}
+
+// Each size field of `stored` that differs from `mine`, or empty.
+std::string SizeDifferences(const PpoConfig& stored, const PpoConfig& mine) {
+  std::string out;
+  auto add = [&](const std::string& field, const std::string& theirs, const std::string& ours) {
+    if (theirs == ours) return;
+    if (!out.empty()) out += "; ";
+    out += field + " " + theirs + " (this learner: " + ours + ")";
+  };
+  add("observation_size", std::to_string(stored.observation_size),
+      std::to_string(mine.observation_size));
+  add("action_size", std::to_string(stored.action_size), std::to_string(mine.action_size));
+  add("hidden_sizes", Join(stored.hidden_sizes), Join(mine.hidden_sizes));
+  return out;
+}
+
+}  // namespace
+
 void PpoLearner::Serialize(std::ostream& out) const {
   out.write(kMagic, sizeof(kMagic));
   ppo_io::WritePod<uint32_t>(out, kFormatVersion);
+  WriteConfig(out, config_);
   nets_.Serialize(out);
   adam_.Serialize(out);
   normalizer_.Serialize(out);
@@ -284,16 +431,29 @@ void PpoLearner::Serialize(std::ostream& out) const {
 }
 
 void PpoLearner::Deserialize(std::istream& in) {
-  char magic[sizeof(kMagic)] = {};
-  in.read(magic, sizeof(magic));
-  if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) {
-    throw core::UsageError("PPO checkpoint: bad magic, this is not a PPO learner checkpoint");
+  if (ReadHeader(in) == kFormatVersion) {
+    const PpoConfig stored = ReadConfig(in);
+    const std::string differences = SizeDifferences(stored, config_);
+    if (!differences.empty()) {
+      throw core::UsageError("PPO checkpoint: stored configuration differs from this learner's: " +
+                             differences);
+    }
   }
-  const auto format = ppo_io::ReadPod<uint32_t>(in, "format version");
-  if (format != kFormatVersion) {
-    throw core::UsageError("PPO checkpoint: format version " + std::to_string(format) +
-                           ", this build reads version " + std::to_string(kFormatVersion));
+  ReadState(in);
+}
+
+std::unique_ptr<PpoLearner> PpoLearner::Load(std::istream& in) {
+  if (ReadHeader(in) != kFormatVersion) {
+    throw core::UsageError(
+        "PPO checkpoint: format version " + std::to_string(kConfiglessFormatVersion) +
+        " stores no configuration; Deserialize it into a learner built with its configuration");
   }
+  auto learner = std::make_unique<PpoLearner>(ReadConfig(in));
+  learner->ReadState(in);
+  return learner;
+}
+
+void PpoLearner::ReadState(std::istream& in) {
   // Read into copies so that a failure leaves this learner as it was.
   PpoNetworks nets = nets_;
   AdamF adam = adam_;

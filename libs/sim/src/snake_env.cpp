@@ -222,7 +222,7 @@ NamedValues SnakeEnv::GroundTruth() const {
   double bearing = std::atan2(t.y - head[1], t.x - head[0]) - heading;
   bearing = std::remainder(bearing, 2.0 * std::numbers::pi);
   const auto v = m.world->HeadVelocityXY();
-  return {
+  NamedValues truth = {
       {"head_x_m", head[0]},
       {"head_y_m", head[1]},
       {"target_x_m", t.x},
@@ -232,6 +232,15 @@ NamedValues SnakeEnv::GroundTruth() const {
       {"target_bearing_rad", bearing},
       {"head_speed_mps", std::hypot(v[0], v[1])},
   };
+  const int links = m.world->Links();
+  truth.reserve(truth.size() + 2 * static_cast<size_t>(links));
+  for (int k = 0; k < links; ++k) {
+    const auto p = m.world->LinkXY(k);
+    const std::string prefix = "link_" + std::to_string(k);
+    truth.emplace_back(prefix + "_x_m", p[0]);
+    truth.emplace_back(prefix + "_y_m", p[1]);
+  }
+  return truth;
 }
 
 int SnakeEnv::ActionSize() const {

@@ -142,8 +142,8 @@ SnakePose SnakeWorld::LinkPose(int link) const {
   return pose;
 }
 
-std::array<double, 2> SnakeWorld::HeadXY() const {
-  const dReal* p = dBodyGetPosition(links_[0].get());
+std::array<double, 2> SnakeWorld::LinkXY(int link) const {
+  const dReal* p = dBodyGetPosition(links_[static_cast<size_t>(link)].get());
   return {p[0], p[1]};
 }
 

@@ -25,11 +25,14 @@ class SnakeWorld {
   // One physics step of physics_dt_s towards `targets` (rad, one per joint, already clipped).
   void Substep(std::span<const double> targets);
 
+  int Links() const { return static_cast<int>(links_.size()); }
   int Joints() const { return static_cast<int>(joints_.size()); }
   double JointAngle(int joint) const;
   SnakePose LinkPose(int link) const;
   SnakePose HeadPose() const { return LinkPose(0); }
-  std::array<double, 2> HeadXY() const;
+  std::array<double, 2> HeadXY() const { return LinkXY(0); }
+  // Centre of link `link` (0 = head) on the ground plane, world frame, m.
+  std::array<double, 2> LinkXY(int link) const;
   std::array<double, 2> HeadVelocityXY() const;
   double HeadYaw() const;
   double Time() const { return time_s_; }

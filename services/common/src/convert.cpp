@@ -1,25 +1,37 @@
 #include "pursuit/services/convert.hpp"
 
+#include <stdexcept>
+
 namespace pursuit::services {
 
 void FillSensorFrame(const sim::SensorReading& reading, msg::SensorFrame& frame) {
   const cv::Mat& img = reading.image;
+  if (img.type() != CV_8UC1 && img.type() != CV_8UC3) {
+    throw std::invalid_argument("FillSensorFrame: images are 8-bit grey or BGR");
+  }
+  const int channels = img.channels();
   frame.width(static_cast<uint16_t>(img.cols));
   frame.height(static_cast<uint16_t>(img.rows));
-  frame.encoding("mono8");
+  frame.encoding(channels == 1 ? "mono8" : "bgr8");
   auto& data = frame.data();
-  data.resize(static_cast<size_t>(img.cols) * static_cast<size_t>(img.rows));
+  const size_t row_bytes = static_cast<size_t>(img.cols) * static_cast<size_t>(channels);
+  data.resize(row_bytes * static_cast<size_t>(img.rows));
   for (int r = 0; r < img.rows; ++r) {
     const uint8_t* row = img.ptr<uint8_t>(r);
-    std::copy(row, row + img.cols, data.begin() + static_cast<ptrdiff_t>(r) * img.cols);
+    std::copy(row, row + row_bytes, data.begin() + static_cast<ptrdiff_t>(r * row_bytes));
   }
   frame.proprioception(reading.proprioception);
   frame.sim_time_s(reading.time_s);
 }
 
 std::optional<cv::Mat> FrameImage(const msg::SensorFrame& frame, std::string& error) {
-  if (frame.encoding() != "mono8") {
-    error = "encoding '" + frame.encoding() + "' is not supported; accepted: mono8";
+  int channels = 0;
+  if (frame.encoding() == "mono8") {
+    channels = 1;
+  } else if (frame.encoding() == "bgr8") {
+    channels = 3;
+  } else {
+    error = "encoding '" + frame.encoding() + "' is not supported; accepted: mono8, bgr8";
     return std::nullopt;
   }
   const int w = frame.width();
@@ -29,15 +41,17 @@ std::optional<cv::Mat> FrameImage(const msg::SensorFrame& frame, std::string& er
             " is out of range; accepted: 1.." + std::to_string(kMaxFrameSide) + " per side";
     return std::nullopt;
   }
-  const size_t expected = static_cast<size_t>(w) * static_cast<size_t>(h);
+  const size_t expected =
+      static_cast<size_t>(w) * static_cast<size_t>(h) * static_cast<size_t>(channels);
   if (frame.data().size() != expected) {
     error = "frame carries " + std::to_string(frame.data().size()) + " bytes, expected " +
             std::to_string(expected) + " for " + std::to_string(w) + "x" + std::to_string(h) +
-            " mono8";
+            " " + frame.encoding();
     return std::nullopt;
   }
   // A view, no copy: the frame outlives the use of the image.
-  return cv::Mat(h, w, CV_8UC1, const_cast<uint8_t*>(frame.data().data()));
+  return cv::Mat(h, w, channels == 1 ? CV_8UC1 : CV_8UC3,
+                 const_cast<uint8_t*>(frame.data().data()));
 }
 
 std::vector<msg::NamedValue> ToMsg(const sim::NamedValues& values) {

@@ -1,6 +1,7 @@
 #include "pursuit/services/coordinator.hpp"
 
 #include <chrono>
+#include <deque>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -127,8 +128,18 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   log->info("{} simulator(s), {} learner(s) on the domain", peers.Live("simulator").size(),
             learners);
 
+  // On-policy learners (PPO) get every transition as soon as it is complete, and the run lasts
+  // ppo.iterations batches of steps; the others get committed episodes, train.episodes of them.
+  const bool streaming = IsOnPolicyBehaviour(experiment.train.behaviour);
+  const uint64_t batch_steps =
+      static_cast<uint64_t>(experiment.learner.ppo.timesteps_per_batch);
+  const uint64_t step_budget =
+      streaming ? static_cast<uint64_t>(experiment.learner.ppo_iterations) * batch_steps : 0;
+  // Enough episodes for the budget: every snake episode lasts more than 100 steps.
+  const int episode_count =
+      streaming ? static_cast<int>(step_budget / 32 + 64) : experiment.train.episodes;
   std::vector<coord::EpisodeSpec> specs;
-  for (int i = 0; i < experiment.train.episodes; ++i) {
+  for (int i = 0; i < episode_count; ++i) {
     const auto episode = static_cast<uint64_t>(i);
     specs.push_back({episode, core::EpisodeSeed(experiment.seed, episode),
                      experiment.train.scenario,
@@ -138,39 +149,103 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
 
   EpisodeRunner runner(participant, peers,
                        RunnerOptions{topics::kLearnerActor, experiment.services.lease_s, 0.0});
-  core::ProgressBar bar("train", experiment.train.episodes);
+  core::ProgressBar bar(streaming ? "train (ppo iterations)" : "train",
+                        streaming ? experiment.learner.ppo_iterations : episode_count);
   uint64_t env_steps = 0;
+  uint64_t streamed_steps = 0;
   uint64_t episodes_done = 0;
   uint64_t batch_id = 0;
   double batch_reward = 0.0;
   int batch_episodes = 0;
   double reward_sum = 0.0;
   int iteration = 0;
-  std::vector<std::vector<double>> curve;  // iteration, episodes, env_steps, mean reward
+  std::vector<std::vector<double>> curve;  // one row per metrics.csv row
   std::map<uint64_t, double> returns;      // committed episode id -> total reward
-  const std::vector<std::string> columns{"iteration", "episodes", "env_steps", "mean_reward",
-                                         "steps_per_s", "wall_s"};
+  std::deque<std::pair<double, double>> last_100;  // (return, length) of the newest episodes
+  std::vector<std::string> columns{"iteration", "episodes", "env_steps", "mean_reward",
+                                   "steps_per_s", "wall_s"};
+  if (streaming) {
+    // Seed 002 Figs. 5.3-5.5: mean reward and episode length of the last 100 episodes, and the
+    // episodes finished in each iteration.
+    columns = {"iteration", "episodes", "env_steps", "mean_reward", "steps_per_s", "wall_s",
+               "mean_episode_length", "episodes_in_iteration"};
+  }
+  const auto publish = [&](const std::vector<coord::Transition>& transitions) {
+    for (size_t start = 0; start < transitions.size(); start += kTransitionsPerExperience) {
+      msg::Experience batch;
+      batch.coordinator_id(id);
+      batch.batch_id(batch_id++);
+      const size_t end = std::min(transitions.size(), start + kTransitionsPerExperience);
+      for (size_t i = start; i < end; ++i) batch.transitions().push_back(ToMsg(transitions[i]));
+      experience.Write(batch);
+      published += end - start;
+    }
+  };
+  const auto progress = [&](long done) {
+    if (!options.progress) return;
+    const double elapsed = wall.Seconds();
+    std::ostringstream suffix;
+    suffix.precision(3);
+    const double steps = static_cast<double>(streaming ? streamed_steps : env_steps);
+    suffix << static_cast<long>(steps / elapsed) << " steps/s"
+           << "  mean reward " << (episodes_done ? reward_sum / static_cast<double>(episodes_done) : 0.0);
+    if (streaming && !last_100.empty()) {
+      double r = 0.0;
+      double l = 0.0;
+      for (const auto& [ret, len] : last_100) {
+        r += ret;
+        l += len;
+      }
+      suffix << " (last 100: " << r / static_cast<double>(last_100.size()) << ", length "
+             << l / static_cast<double>(last_100.size()) << ")";
+    }
+    bar.Update(done, suffix.str());
+  };
+  uint64_t episodes_at_last_row = 0;
+  RunHooks hooks;
+  if (streaming) {
+    hooks.on_transitions = [&](std::vector<coord::Transition>&& ready) {
+      publish(ready);
+      streamed_steps += ready.size();
+      // One metrics row per PPO batch: the learner updates once per batch_steps streamed steps.
+      while (static_cast<uint64_t>(iteration + 1) * batch_steps <= streamed_steps) {
+        double r = 0.0;
+        double l = 0.0;
+        for (const auto& [ret, len] : last_100) {
+          r += ret;
+          l += len;
+        }
+        const double n = std::max<double>(1.0, static_cast<double>(last_100.size()));
+        const double elapsed = wall.Seconds();
+        const std::vector<double> row{
+            static_cast<double>(iteration + 1), static_cast<double>(episodes_done),
+            static_cast<double>((iteration + 1) * batch_steps), r / n,
+            static_cast<double>(streamed_steps) / elapsed, elapsed, l / n,
+            static_cast<double>(episodes_done - episodes_at_last_row)};
+        episodes_at_last_row = episodes_done;
+        run.AppendMetrics(columns, row);
+        curve.push_back(row);
+        ++iteration;
+        progress(iteration);
+      }
+    };
+    hooks.enough = [&] { return streamed_steps >= step_budget; };
+  }
 
   runner.Run(
       specs,
       [&](coord::CompletedEpisode&& ep) {
         ++episodes_done;
         if (!ep.failed) {
-          for (size_t start = 0; start < ep.transitions.size();
-               start += kTransitionsPerExperience) {
-            msg::Experience batch;
-            batch.coordinator_id(id);
-            batch.batch_id(batch_id++);
-            const size_t end = std::min(ep.transitions.size(), start + kTransitionsPerExperience);
-            for (size_t i = start; i < end; ++i) batch.transitions().push_back(ToMsg(ep.transitions[i]));
-            experience.Write(batch);
-            published += end - start;
-          }
+          if (!streaming) publish(ep.transitions);
           env_steps += ep.transitions.size();
           returns[ep.key.episode_id] = ep.total_reward;
           batch_reward += ep.total_reward;
           reward_sum += ep.total_reward;
+          last_100.emplace_back(ep.total_reward, static_cast<double>(ep.transitions.size()));
+          if (last_100.size() > 100) last_100.pop_front();
         }
+        if (streaming) return;  // rows and progress follow the PPO batches
         ++batch_episodes;
         const double elapsed = wall.Seconds();
         if (batch_episodes == experiment.train.episodes_per_batch ||
@@ -186,15 +261,9 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
           batch_reward = 0.0;
           batch_episodes = 0;
         }
-        if (options.progress) {
-          std::ostringstream suffix;
-          suffix.precision(3);
-          suffix << static_cast<long>(static_cast<double>(env_steps) / elapsed) << " steps/s"
-                 << "  mean reward " << reward_sum / static_cast<double>(episodes_done);
-          bar.Update(static_cast<long>(episodes_done), suffix.str());
-        }
+        progress(static_cast<long>(episodes_done));
       },
-      stop);
+      stop, hooks);
   const double train_s = wall.Seconds();
   if (options.progress) {
     std::ostringstream suffix;
@@ -212,7 +281,13 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   nlohmann::json report;
   report["experiment"] = experiment.name;
   report["seed"] = experiment.seed;
+  // Steps of committed episodes; a PPO run also learned from the steps of the episodes it
+  // stopped at its end (streamed_steps).
   report["env_steps"] = env_steps;
+  if (streaming) {
+    report["streamed_steps"] = streamed_steps;
+    report["ppo_iterations"] = SumOverLearners(peers, "ppo_iterations");
+  }
   report["episodes"] = episodes_done;
   report["train_s"] = train_s;
   // In episode-id order: the same run seed gives the same list however many simulators ran it.

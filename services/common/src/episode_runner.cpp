@@ -48,7 +48,7 @@ void EpisodeRunner::RefreshSimulators(coord::EpisodeScheduler& scheduler) {
   known_simulators_.insert(live.begin(), live.end());
 }
 
-void EpisodeRunner::Dispatch(const coord::Assignment& a) {
+void EpisodeRunner::Dispatch(const coord::Assignment& a, bool stop) {
   msg::EpisodeCommand c;
   c.env_id(a.env_id);
   c.simulator_id(a.simulator_id);
@@ -60,15 +60,18 @@ void EpisodeRunner::Dispatch(const coord::Assignment& a) {
   c.scenario_yaml(a.spec.scenario_yaml);
   c.behaviour(a.spec.behaviour);
   c.actor(options_.actor);
-  c.stop(false);
+  c.stop(stop);
   commands_.Write(c);
 }
 
 void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
-                        const OnEpisode& on_episode, const std::atomic<bool>& stop) {
+                        const OnEpisode& on_episode, const std::atomic<bool>& stop,
+                        const RunHooks& hooks) {
   auto log = core::Logger("runner");
   coord::EpisodeScheduler scheduler(options_.lease_s);
   coord::TransitionAssembler assembler;
+  assembler.SetStreaming(static_cast<bool>(hooks.on_transitions));
+  std::map<coord::EpisodeKey, coord::Assignment> running;  // open attempts, to stop them
   for (const auto& e : episodes) scheduler.Enqueue(e);
   const double timeout = options_.timeout_s > 0 ? options_.timeout_s : 4.0 * options_.lease_s;
   double last_progress = core::MonotonicSeconds();
@@ -80,12 +83,14 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
     for (const auto& key : lost_attempts_) {
       assembler.Abandon(key);
       env_of.erase(key);
+      running.erase(key);
     }
     lost_attempts_.clear();
     for (const auto& a : scheduler.Assign(now)) {
       const coord::EpisodeKey key{a.spec.episode_id, a.attempt};
       assembler.Expect(key, a.env_id);
       env_of[key] = a.env_id;
+      running[key] = a;
       Dispatch(a);
     }
     for (const auto& a : scheduler.ExpireLeases(now)) {
@@ -94,6 +99,7 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
                 key.episode_id, key.attempt, a.simulator_id, a.slot, options_.lease_s);
       assembler.Abandon(key);
       env_of.erase(key);
+      running.erase(key);
       ++counters_.retried;
     }
 
@@ -129,9 +135,14 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
           },
           e);
     }
+    if (hooks.on_transitions) {
+      auto ready = assembler.TakeStreamed();
+      if (!ready.empty()) hooks.on_transitions(std::move(ready));
+    }
     for (auto& done : assembler.TakeCompleted()) {
       scheduler.Finish(done.env_id, done.key);
       env_of.erase(done.key);
+      running.erase(done.key);
       if (done.failed) {
         ++counters_.failed;
         log->error("episode {} failed: {}", done.key.episode_id, done.failure);
@@ -139,6 +150,11 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
         ++counters_.committed;
       }
       on_episode(std::move(done));
+    }
+    if (hooks.enough && hooks.enough()) {
+      for (const auto& [key, assignment] : running) Dispatch(assignment, true);
+      log->info("run ends early: {} episode(s) still running were stopped", running.size());
+      break;
     }
   }
   counters_.duplicates = assembler.Duplicates();

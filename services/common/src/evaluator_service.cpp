@@ -11,6 +11,7 @@
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/head_trace.hpp"
+#include "pursuit/services/snake_scenario.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -18,7 +19,8 @@ namespace pursuit::services {
 using transport::Purpose;
 
 EvaluatorService::EvaluatorService(transport::Participant& participant, EvaluatorOptions options)
-    : id_(options.service_id.empty() ? MakeServiceId("evaluator") : options.service_id),
+    : participant_(participant),
+      id_(options.service_id.empty() ? MakeServiceId("evaluator") : options.service_id),
       options_(options),
       peers_(participant),
       runner_(participant, peers_, RunnerOptions{id_, options.lease_s, 0.0}),
@@ -155,6 +157,7 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
     if (request.episodes() == 0 || request.repeats() == 0) {
       throw core::UsageError("episodes and repeats must be at least 1");
     }
+    if (IsSnakeScenario(request.scenario())) return HandleSnake(request);
     const sim::HeadScenarioConfig scenario =
         BuildHeadScenario(request.scenario(), request.scenario_yaml(), "scenario overrides");
     {

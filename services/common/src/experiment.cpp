@@ -4,6 +4,9 @@
 #include <numbers>
 
 #include "pursuit/core/errors.hpp"
+#include "pursuit/learn/head_controllers.hpp"
+#include "pursuit/learn/snake_controllers.hpp"
+#include "pursuit/services/snake_scenario.hpp"
 
 namespace pursuit::services {
 
@@ -69,11 +72,11 @@ void ApplyReward(const core::ConfigNode& n, sim::HeadRewardWeights& r) {
 
 void CheckScenarioName(const core::ConfigNode& node, const std::string& key,
                        const std::string& name) {
-  for (const auto& known : sim::KnownHeadScenarios()) {
+  for (const auto& known : KnownScenarios()) {
     if (known == name) return;
   }
   node.Problems().Add(node.Where(key) + ": unknown scenario '" + name +
-                      "'; known scenarios: " + core::JoinNames(sim::KnownHeadScenarios()));
+                      "'; known scenarios: " + core::JoinNames(KnownScenarios()));
 }
 
 void CheckPolicyName(const core::ConfigNode& node, const std::string& key,
@@ -114,9 +117,81 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w) {
   }
 }
 
+void ApplyPpo(const core::ConfigNode& n, learn::PpoConfig& p, int& iterations) {
+  n.RejectUnknownKeys({"iterations", "timesteps_per_batch", "clip_param", "entropy_coeff",
+                       "optim_epochs", "optim_stepsize", "optim_batch_size", "gamma", "lambda",
+                       "schedule", "hidden_sizes", "seed"});
+  iterations = n.GetInt("iterations", iterations, 1, 1000000);
+  p.timesteps_per_batch = n.GetInt("timesteps_per_batch", p.timesteps_per_batch, 1, 10000000);
+  p.clip_param = n.GetDouble("clip_param", p.clip_param, 0.0, 10.0);
+  p.entropy_coeff = n.GetDouble("entropy_coeff", p.entropy_coeff, 0.0, 10.0);
+  p.optim_epochs = n.GetInt("optim_epochs", p.optim_epochs, 1, 1000);
+  p.optim_stepsize = n.GetDouble("optim_stepsize", p.optim_stepsize, 1e-9, 1.0);
+  p.optim_batch_size = n.GetInt("optim_batch_size", p.optim_batch_size, 1, 10000000);
+  p.gamma = n.GetDouble("gamma", p.gamma, 0.0, 1.0);
+  p.lambda = n.GetDouble("lambda", p.lambda, 0.0, 1.0);
+  const std::string schedule = n.GetChoice("schedule", "linear", {"linear", "constant"});
+  p.schedule = schedule == "constant" ? learn::PpoSchedule::kConstant : learn::PpoSchedule::kLinear;
+  std::vector<double> hidden(p.hidden_sizes.begin(), p.hidden_sizes.end());
+  hidden = n.GetDoubleList("hidden_sizes", hidden);
+  p.hidden_sizes.clear();
+  for (double h : hidden) {
+    if (h < 1 || h > 4096 || h != static_cast<int>(h)) {
+      n.Problems().Add(n.Where("hidden_sizes") + ": layer sizes are whole numbers in [1, 4096]");
+      break;
+    }
+    p.hidden_sizes.push_back(static_cast<int>(h));
+  }
+  p.seed = static_cast<uint64_t>(n.GetInt("seed", static_cast<int>(p.seed), 0, 2147483647));
+  if (p.optim_batch_size > p.timesteps_per_batch) {
+    n.Problems().Add(n.Where("optim_batch_size") + ": must not exceed timesteps_per_batch");
+  }
+  p.total_timesteps = static_cast<int64_t>(iterations) * p.timesteps_per_batch;
+}
+
 }  // namespace
 
-bool IsLearningBehaviour(const std::string& behaviour) { return behaviour == "wfnn"; }
+bool IsLearningBehaviour(const std::string& behaviour) {
+  return behaviour == "wfnn" || behaviour == "ppo";
+}
+
+bool IsOnPolicyBehaviour(const std::string& behaviour) { return behaviour == "ppo"; }
+
+std::vector<std::string> KnownScenarios() {
+  std::vector<std::string> names = sim::KnownHeadScenarios();
+  for (const auto& s : sim::KnownSnakeScenarios()) names.push_back(s);
+  return names;
+}
+
+ScenarioShape ShapeOfScenario(const std::string& scenario, const std::string& overrides_yaml,
+                              const std::string& origin) {
+  ScenarioShape shape;
+  if (IsSnakeScenario(scenario)) {
+    const auto config = BuildSnakeScenario(scenario, overrides_yaml, origin);
+    shape.options.snake.image_width = config.camera.width;
+    shape.options.snake.hfov_deg = config.camera.hfov_deg;
+    shape.options.snake.module_length_m = config.gait.module_length_m;
+    shape.options.snake.bias_min_radius_m = config.gait.bias_min_radius_m;
+    shape.options.snake.max_bias = config.gait.max_bias;
+    shape.observation_size = learn::kSnakeObservationSize;
+    shape.action_size = sim::SnakeActionSize(config.mode, config.robot);
+    const ActionBounds bounds = SnakeActionBounds(config);
+    shape.action_low = bounds.low;
+    shape.action_high = bounds.high;
+  } else {
+    const auto config = BuildHeadScenario(scenario, overrides_yaml, origin);
+    shape.options = HeadPolicyOptions(config);
+    shape.observation_size = learn::kHeadObservationSize;
+    shape.action_size = 1;
+    shape.action_low = {-config.joint.max_velocity};
+    shape.action_high = {config.joint.max_velocity};
+  }
+  shape.options.ppo.observation_size = shape.observation_size;
+  shape.options.ppo.action_size = shape.action_size;
+  shape.options.ppo.action_low = shape.action_low;
+  shape.options.ppo.action_high = shape.action_high;
+  return shape;
+}
 
 void ApplyHeadScenario(const core::ConfigNode& n, sim::HeadScenarioConfig& c) {
   n.RejectUnknownKeys({"control_hz", "physics_substeps", "episode_s", "action_delay_steps",
@@ -162,7 +237,8 @@ std::string ScenarioOverrides(const Experiment& experiment, const std::string& s
 Experiment LoadExperiment(const std::string& file, const std::vector<std::string>& overrides) {
   core::ConfigNode root = core::ConfigNode::LoadFile(file);
   for (const auto& o : overrides) root.ApplyOverride(o);
-  root.RejectUnknownKeys({"name", "seed", "train", "eval", "services", "learner", "scenarios"});
+  root.RejectUnknownKeys(
+      {"name", "seed", "train", "eval", "services", "learner", "ppo", "scenarios"});
 
   Experiment e;
   e.source_file = file;
@@ -203,22 +279,49 @@ Experiment LoadExperiment(const std::string& file, const std::vector<std::string
   e.learner.min_replay = learner.GetInt("min_replay", e.learner.min_replay, 1, 100000000);
   e.learner.wfnn.seed = e.seed;  // unless the wfnn section sets its own
   ApplyWfnn(learner.Child("wfnn"), e.learner.wfnn);
+  e.learner.ppo.seed = e.seed;  // unless the ppo section sets its own
+  ApplyPpo(root.Child("ppo"), e.learner.ppo, e.learner.ppo_iterations);
 
   const auto scenarios = root.Child("scenarios");
   for (const auto& name : scenarios.Keys()) {
     CheckScenarioName(scenarios, name, name);
     const auto node = scenarios.Child(name);
-    sim::HeadScenarioConfig probe;
-    ApplyHeadScenario(node, probe);  // validates the overrides with file and line
+    // Validates the overrides with file and line.
+    if (IsSnakeScenario(name)) {
+      sim::SnakeScenarioConfig probe;
+      ApplySnakeScenario(node, probe);
+    } else {
+      sim::HeadScenarioConfig probe;
+      ApplyHeadScenario(node, probe);
+    }
     e.scenario_yaml[name] = node.Dump();
   }
   root.Problems().ThrowIfAny();
-  // The learner acts at the training scenario's rate, within its joint's velocity ceiling.
-  const auto train_scenario = BuildHeadScenario(
-      e.train.scenario, ScenarioOverrides(e, e.train.scenario), file + ": scenarios");
-  e.learner.wfnn.control_period_s = 1.0 / train_scenario.control_hz;
-  e.learner.wfnn.action_low = {-train_scenario.joint.max_velocity};
-  e.learner.wfnn.action_high = {train_scenario.joint.max_velocity};
+  if (IsSnakeScenario(e.train.scenario)) {
+    // PPO acts with the training scenario's observation and its control mode's actions.
+    const ScenarioShape shape = ShapeOfScenario(
+        e.train.scenario, ScenarioOverrides(e, e.train.scenario), file + ": scenarios");
+    e.learner.ppo.observation_size = shape.observation_size;
+    e.learner.ppo.action_size = shape.action_size;
+    e.learner.ppo.action_low = shape.action_low;
+    e.learner.ppo.action_high = shape.action_high;
+    if (e.train.behaviour == "wfnn") {
+      throw core::ConfigError({file + ": train.behaviour: wfnn learns the head scenarios only; "
+                              "snake scenarios accept ppo and gait-steer"});
+    }
+  } else {
+    // The learner acts at the training scenario's rate, within its joint's velocity ceiling.
+    const auto train_scenario = BuildHeadScenario(
+        e.train.scenario, ScenarioOverrides(e, e.train.scenario), file + ": scenarios");
+    e.learner.wfnn.control_period_s = 1.0 / train_scenario.control_hz;
+    e.learner.wfnn.action_low = {-train_scenario.joint.max_velocity};
+    e.learner.wfnn.action_high = {train_scenario.joint.max_velocity};
+    if (e.train.behaviour == "ppo" || e.train.behaviour == "gait-steer") {
+      throw core::ConfigError({file + ": train.behaviour: " + e.train.behaviour +
+                              " acts in the snake scenarios only; head scenarios accept wfnn, "
+                              "tpm and proportional"});
+    }
+  }
   e.effective_yaml = root.Dump() + "\n";
   return e;
 }

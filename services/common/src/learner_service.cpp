@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "pursuit/core/atomic_file.hpp"
 #include "pursuit/core/clock.hpp"
@@ -38,6 +39,12 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
     wfnn_ = std::make_shared<learn::WfnnLearner>(learning_.wfnn);
     trainer_ = std::thread([this] { TrainLoop(); });
   }
+  if (behaviours_.count("ppo") != 0) {
+    ppo_ = std::make_unique<learn::PpoOnPolicyHost>(
+        std::make_unique<learn::PpoLearner>(learning_.ppo), learning_.ppo_iterations);
+    ppo_version_ = ppo_->Learner().Version();
+    ppo_watchdog_ = std::thread([this] { PpoWatchdog(); });
+  }
   checkpoints_ = std::make_unique<
       transport::Replier<msg::CheckpointRequestPubSubType, msg::CheckpointReplyPubSubType>>(
       participant, "pursuit/learner/checkpoint",
@@ -49,15 +56,21 @@ LearnerService::~LearnerService() {
   checkpoints_.reset();
   train_cv_.notify_all();
   if (trainer_.joinable()) trainer_.join();
+  if (ppo_watchdog_.joinable()) ppo_watchdog_.join();
 }
 
 void LearnerService::OnExperience(msg::Experience&& e) {
   size_t added = 0;
+  std::vector<msg::Transition> on_policy;
   {
     std::lock_guard<std::mutex> lock(seen_mutex_);
     for (const auto& t : e.transitions()) {
       if (!seen_transitions_.emplace(t.episode_id(), t.attempt(), t.step()).second) {
         ++duplicate_transitions_;
+        continue;
+      }
+      if (ppo_ && t.behaviour() == "ppo") {
+        on_policy.push_back(t);
         continue;
       }
       if (wfnn_ && static_cast<int>(t.observation().size()) == wfnn_->ObservationSize() &&
@@ -76,6 +89,14 @@ void LearnerService::OnExperience(msg::Experience&& e) {
     }
     transitions_ += e.transitions().size();
     ++experience_batches_;
+  }
+  if (!on_policy.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      PpoOutcomes(on_policy);
+    } catch (const std::exception& ex) {  // never across the DDS callback
+      core::Logger("learner")->error("ppo: {}", ex.what());
+    }
   }
   if (added > 0) {
     std::lock_guard<std::mutex> lock(train_mutex_);
@@ -109,12 +130,121 @@ void LearnerService::TrainLoop() {
   }
 }
 
+namespace {
+Eigen::VectorXd ToVector(const std::vector<float>& v) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) out(static_cast<Eigen::Index>(i)) = v[i];
+  return out;
+}
+}  // namespace
+
+void LearnerService::PpoOutcomes(const std::vector<msg::Transition>& transitions) {
+  const double now = core::MonotonicSeconds();
+  for (const auto& t : transitions) {
+    if (static_cast<int>(t.next_observation().size()) != ppo_->Learner().ObservationSize()) {
+      continue;
+    }
+    const auto stats =
+        ppo_->AddOutcome({t.episode_id(), t.attempt(), t.step()}, t.reward(), t.terminated(),
+                         t.truncated(), ToVector(t.next_observation()), now);
+    if (stats) AfterPpoUpdate(*stats);
+  }
+}
+
+void LearnerService::AfterPpoUpdate(const learn::PpoUpdateStats& stats) {
+  ppo_iterations_ = stats.iteration;
+  ppo_version_ = ppo_->Learner().Version();
+  ppo_last_entropy_ = stats.entropy;
+  ppo_last_kl_ = stats.kl;
+  core::Logger("learner")
+      ->debug("ppo iteration {}: {} steps, {} segments, entropy {:.3f}, kl {:.4f}, value loss {:.4f}",
+              stats.iteration, stats.steps, stats.segments, stats.entropy, stats.kl,
+              stats.value_loss);
+  ReleaseHeldPpo();
+}
+
+void LearnerService::ReleaseHeldPpo() {
+  // The envs held at the batch's end continue with the new version.
+  std::vector<msg::Observation> held = std::move(ppo_held_);
+  ppo_held_.clear();
+  ppo_held_count_ = 0;
+  if (!held.empty()) ActOn(held);
+}
+
+void LearnerService::ActPpo(const std::vector<const msg::Observation*>& rows) {
+  const int quota = ppo_->Quota();
+  const size_t n = std::min(rows.size(), static_cast<size_t>(std::max(0, quota)));
+  if (n > 0) {
+    std::vector<const msg::Observation*> acting(rows.begin(),
+                                                rows.begin() + static_cast<ptrdiff_t>(n));
+    std::vector<learn::PpoStepKey> keys;
+    keys.reserve(n);
+    for (const auto* o : acting) keys.push_back({o->episode_id(), o->attempt(), o->step()});
+    const learn::Matrix out = ppo_->Act(keys, ObservationRows(acting, ppo_->Learner().ObservationSize()));
+    ++batches_;
+    const unsigned version = ppo_->Learner().Version();
+    for (size_t i = 0; i < n; ++i) {
+      actions_out_.Write(MakeAction(*acting[i], out, static_cast<Eigen::Index>(i), "ppo", version));
+      ++actions_;
+    }
+  }
+  for (size_t i = n; i < rows.size(); ++i) ppo_held_.push_back(*rows[i]);
+  ppo_held_count_ = ppo_held_.size();
+}
+
+void LearnerService::PpoWatchdog() {
+  // Outcomes that never come (an attempt abandoned after a fault) must not stall learning.
+  constexpr double kOutcomeTimeoutS = 5.0;
+  while (!StopRequested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      const auto stats = ppo_->Expire(core::MonotonicSeconds(), kOutcomeTimeoutS);
+      if (stats) {
+        core::Logger("learner")->warn("ppo: outcomes of {} step(s) never came; updated with {}",
+                                      ppo_->Counters().abandoned_steps, stats->steps);
+        AfterPpoUpdate(*stats);
+      } else if (ppo_->Quota() > 0 && !ppo_held_.empty()) {
+        ReleaseHeldPpo();  // an expired batch with nothing to learn from starts again
+      }
+    } catch (const std::exception& e) {
+      core::Logger("learner")->error("ppo watchdog: {}", e.what());
+    }
+  }
+}
+
 msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointRequest& request) {
   msg::CheckpointReply reply;
   try {
+    if (request.behaviour() == "ppo" && ppo_) {
+      // The coordinator stops after the last batch's steps: wait for that update.
+      const double until = core::MonotonicSeconds() + 30.0;
+      while (!StopRequested() && core::MonotonicSeconds() < until) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (ppo_->Done()) break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::ostringstream bytes;
+      ppo_->Learner().Serialize(bytes);
+      const std::filesystem::path path(request.path());
+      if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+      core::WriteFileAtomic(request.path(), bytes.str());
+      reply.status(0);
+      reply.path(request.path());
+      reply.updates(static_cast<uint64_t>(ppo_->Learner().Iterations()));
+      reply.transitions(static_cast<uint64_t>(ppo_->Counters().paired));
+      reply.version(ppo_->Learner().Version());
+      core::Logger("learner")->info("checkpoint {} written: {} ppo iterations", request.path(),
+                                    ppo_->Learner().Iterations());
+      return reply;
+    }
     if (request.behaviour() != "wfnn" || !wfnn_) {
       throw core::UsageError("learner " + id_ + " has no learning behaviour '" +
-                             request.behaviour() + "'; it hosts: wfnn");
+                             request.behaviour() + "'; it hosts: " +
+                             std::string(wfnn_ ? "wfnn" : "") + (ppo_ ? " ppo" : ""));
     }
     // Pay the replay debt first, so the checkpoint reflects every transition received.
     {
@@ -150,7 +280,12 @@ Counters LearnerService::CountersNow() const {
           {"duplicate_transitions", static_cast<double>(duplicate_transitions_.load())},
           {"replay_updates", static_cast<double>(updates_.load())},
           {"replay_size", wfnn_ ? static_cast<double>(wfnn_->ReplaySize()) : 0.0},
-          {"policy_version", wfnn_ ? static_cast<double>(wfnn_->Version()) : 0.0}};
+          {"policy_version", wfnn_ ? static_cast<double>(wfnn_->Version()) : 0.0},
+          {"ppo_iterations", static_cast<double>(ppo_iterations_.load())},
+          {"ppo_version", static_cast<double>(ppo_version_.load())},
+          {"ppo_held_observations", static_cast<double>(ppo_held_count_.load())},
+          {"ppo_entropy", ppo_last_entropy_.load()},
+          {"ppo_kl", ppo_last_kl_.load()}};
 }
 
 learn::Policy& LearnerService::PolicyFor(const std::string& behaviour,
@@ -160,9 +295,9 @@ learn::Policy& LearnerService::PolicyFor(const std::string& behaviour,
   const std::string key = behaviour + "\n" + calibration_key;
   auto it = policies_.find(key);
   if (it == policies_.end()) {
-    const auto scenario =
-        BuildHeadScenario(command.scenario(), command.scenario_yaml(), "episode command");
-    it = policies_.emplace(key, learn::MakePolicy(behaviour, HeadPolicyOptions(scenario))).first;
+    const ScenarioShape shape =
+        ShapeOfScenario(command.scenario(), command.scenario_yaml(), "episode command");
+    it = policies_.emplace(key, learn::MakePolicy(behaviour, shape.options)).first;
   }
   return *it->second;
 }
@@ -181,6 +316,10 @@ void LearnerService::ActOn(std::vector<msg::Observation>& batch) {
     }
     const std::string key = obs.behaviour() + "\n" + c->second.scenario() + "\n" +
                             c->second.scenario_yaml();
+    if (ppo_ && obs.behaviour() == "ppo") {
+      groups["ppo"].push_back(&obs);
+      continue;
+    }
     try {
       group_policy[key] = &PolicyFor(obs.behaviour(), key, c->second);
       groups[key].push_back(&obs);
@@ -189,6 +328,10 @@ void LearnerService::ActOn(std::vector<msg::Observation>& batch) {
     }
   }
   for (auto& [key, rows] : groups) {
+    if (key == "ppo" && ppo_) {
+      ActPpo(rows);
+      continue;
+    }
     learn::Policy& policy = *group_policy[key];
     const learn::Matrix out = policy.Act(ObservationRows(rows, policy.ObservationSize()));
     ++batches_;

@@ -21,17 +21,56 @@ Counters PerceptionService::CountersNow() const {
           {"not_visible", static_cast<double>(not_visible_.load())}};
 }
 
+bool PerceptionService::Refuse(const msg::SensorFrame& frame, const std::string& error) {
+  ++refused_;
+  core::Logger("perception")
+      ->warn("refusing frame of env {} episode {} step {}: {}", frame.env_id(), frame.episode_id(),
+             frame.step(), error);
+  return false;
+}
+
 bool PerceptionService::Process(const msg::SensorFrame& frame, msg::Observation& out) {
   std::string error;
   const auto image = FrameImage(frame, error);
-  if (!image || frame.proprioception().size() != 2) {
-    if (image) error = "expected 2 proprioception values (joint angle, velocity), got " +
-                       std::to_string(frame.proprioception().size());
-    ++refused_;
-    core::Logger("perception")
-        ->warn("refusing frame of env {} episode {} step {}: {}", frame.env_id(),
-               frame.episode_id(), frame.step(), error);
-    return false;
+  if (!image) return Refuse(frame, error);
+  out.env_id(frame.env_id());
+  out.episode_id(frame.episode_id());
+  out.attempt(frame.attempt());
+  out.step(frame.step());
+  out.behaviour(frame.behaviour());
+  out.actor(frame.actor());
+  out.frame_publish_ns(frame.publish_ns());
+  out.terminal(frame.terminal());
+  if (frame.robot() == "snake") return ProcessSnake(frame, *image, out);
+  if (frame.robot() == "head" || frame.robot().empty()) return ProcessHead(frame, *image, out);
+  return Refuse(frame, "robot '" + frame.robot() + "' is not known; accepted: head, snake");
+}
+
+bool PerceptionService::ProcessSnake(const msg::SensorFrame& frame, const cv::Mat& image,
+                                     msg::Observation& out) {
+  if (image.type() != CV_8UC3) return Refuse(frame, "snake frames are bgr8");
+  if (frame.proprioception().size() != 17) {
+    return Refuse(frame, "expected 17 proprioception values (8 joint angles, 8 joint targets, "
+                         "head speed), got " +
+                             std::to_string(frame.proprioception().size()));
+  }
+  std::vector<float> features =
+      perception::SnakeObservation(image, frame.proprioception(), options_.snake);
+  bool visible = false;
+  for (int i = 0; i < image.cols; ++i) visible = visible || features[static_cast<size_t>(i)] > 0;
+  ++frames_;
+  if (!visible) ++not_visible_;
+  out.visible(visible);
+  out.features(std::move(features));
+  return true;
+}
+
+bool PerceptionService::ProcessHead(const msg::SensorFrame& frame, const cv::Mat& image,
+                                    msg::Observation& out) {
+  if (image.type() != CV_8UC1) return Refuse(frame, "head frames are mono8");
+  if (frame.proprioception().size() != 2) {
+    return Refuse(frame, "expected 2 proprioception values (joint angle, velocity), got " +
+                             std::to_string(frame.proprioception().size()));
   }
   auto it = envs_.find(frame.env_id());
   if (it == envs_.end()) {
@@ -46,17 +85,9 @@ bool PerceptionService::Process(const msg::SensorFrame& frame, msg::Observation&
     env.attempt = frame.attempt();
     env.extractor.Reset();
   }
-  const perception::HeadFeatures f = env.extractor.Process(*image);
+  const perception::HeadFeatures f = env.extractor.Process(image);
   ++frames_;
   if (!f.visible) ++not_visible_;
-  out.env_id(frame.env_id());
-  out.episode_id(frame.episode_id());
-  out.attempt(frame.attempt());
-  out.step(frame.step());
-  out.behaviour(frame.behaviour());
-  out.actor(frame.actor());
-  out.frame_publish_ns(frame.publish_ns());
-  out.terminal(frame.terminal());
   out.visible(f.visible);
   const auto& p = frame.proprioception();
   out.features({static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(f.x_px),

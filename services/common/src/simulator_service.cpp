@@ -7,11 +7,24 @@
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/topics.hpp"
+#include "pursuit/services/snake_scenario.hpp"
 #include "pursuit/sim/head_env.hpp"
+#include "pursuit/sim/snake_env.hpp"
 
 namespace pursuit::services {
 
 using transport::Purpose;
+
+namespace {
+// The world a scenario name asks for, with its overrides; throws for bad overrides.
+std::unique_ptr<sim::Env> BuildEnv(const std::string& scenario, const std::string& yaml) {
+  const std::string origin = "scenario overrides of " + scenario;
+  if (IsSnakeScenario(scenario)) {
+    return std::make_unique<sim::SnakeEnv>(BuildSnakeScenario(scenario, yaml, origin));
+  }
+  return std::make_unique<sim::HeadEnv>(BuildHeadScenario(scenario, yaml, origin));
+}
+}  // namespace
 
 SimulatorService::SimulatorService(transport::Participant& participant, SimulatorOptions options)
     : id_(options.service_id.empty() ? MakeServiceId("simulator") : options.service_id),
@@ -75,10 +88,9 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
   const std::string key = command.scenario() + "\n" + command.scenario_yaml();
   if (!slot.env || slot.env_key != key) {
     try {
-      slot.env = std::make_unique<sim::HeadEnv>(BuildHeadScenario(
-          command.scenario(), command.scenario_yaml(), "scenario overrides of " +
-                                                          command.scenario()));
+      slot.env = BuildEnv(command.scenario(), command.scenario_yaml());
       slot.env_key = key;
+      slot.robot = IsSnakeScenario(command.scenario()) ? "snake" : "head";
     } catch (const std::exception& e) {
       ++failed_commands_;
       slot.active = false;
@@ -147,6 +159,7 @@ void SimulatorService::PublishFrame(Slot& slot, bool terminal) {
   frame.step(static_cast<uint32_t>(slot.env->Reading().step));
   frame.behaviour(slot.behaviour);
   frame.actor(slot.actor);
+  frame.robot(slot.robot);
   frame.terminal(terminal);
   FillSensorFrame(slot.env->Reading(), frame);
   frame.publish_ns(core::MonotonicNanos());

@@ -34,6 +34,23 @@ TEST(ConfigNode, ReportsEveryProblemWithFileLineAndKey) {
   EXPECT_THROW(root.Problems().ThrowIfAny(), ConfigError);
 }
 
+TEST(ConfigNode, ListsOfMappingsKeepTheirPathAndLine) {
+  auto root = ConfigNode::LoadString("segs:\n  - {kind: a}\n  - 3\n  - {kind: b, n: x}\n",
+                                     "track.yaml");
+  const auto list = root.ChildList("segs");
+  ASSERT_EQ(list.size(), 2U);
+  EXPECT_EQ(list[0].GetString("kind", ""), "a");
+  list[1].GetInt("n", 0, 0, 10);
+  const auto& all = root.Problems().All();
+  ASSERT_EQ(all.size(), 2U);
+  EXPECT_NE(all[0].find("track.yaml:3: segs[1]: expected a mapping"), std::string::npos) << all[0];
+  EXPECT_NE(all[1].find("track.yaml:4: segs[2].n"), std::string::npos) << all[1];
+  EXPECT_TRUE(root.ChildList("missing").empty());
+  auto scalar = ConfigNode::LoadString("segs: 5\n", "t.yaml");
+  EXPECT_TRUE(scalar.ChildList("segs").empty());
+  EXPECT_EQ(scalar.Problems().All().size(), 1U);
+}
+
 TEST(ConfigNode, UnknownKeysAreRejected) {
   auto root = ConfigNode::LoadString("seed: 1\nsede: 2\n", "exp.yaml");
   root.RejectUnknownKeys({"seed"});

@@ -183,9 +183,14 @@ TEST(SnakeEnv, SizesAndNames) {
   EXPECT_EQ(indirect.Reading().image.type(), CV_8UC3);
   std::vector<std::string> names;
   for (const auto& entry : indirect.GroundTruth()) names.push_back(entry.first);
-  EXPECT_EQ(names, (std::vector<std::string>{"head_x_m", "head_y_m", "target_x_m", "target_y_m",
-                                             "distance_m", "heading_rad", "target_bearing_rad",
-                                             "head_speed_mps"}));
+  std::vector<std::string> expected{"head_x_m",           "head_y_m",      "target_x_m",
+                                    "target_y_m",         "distance_m",    "heading_rad",
+                                    "target_bearing_rad", "head_speed_mps"};
+  for (int k = 0; k < 9; ++k) {
+    expected.push_back("link_" + std::to_string(k) + "_x_m");
+    expected.push_back("link_" + std::to_string(k) + "_y_m");
+  }
+  EXPECT_EQ(names, expected);
   EXPECT_NEAR(Truth(indirect, "distance_m"), 6.0, 1e-3);
   EXPECT_NEAR(Truth(indirect, "target_bearing_rad"), 0.0, 1e-3);
   EXPECT_THROW(DefaultSnakeScenario("snake/nope"), core::UsageError);
@@ -198,6 +203,52 @@ TEST(SnakeEnv, SizesAndNames) {
   } catch (const core::ConfigError& e) {
     EXPECT_EQ(e.Problems().size(), 2U);
   }
+}
+
+// Link centres in the ground truth: head first, link 0 at head_*, neighbours about one link
+// length (0.35 m) apart, at reset in a row along -x and after a turning gait too.
+TEST(SnakeEnv, GroundTruthHasLinkCentres) {
+  SnakeEnv env(Open());
+  const auto links = [&] {
+    std::vector<Xy> p;
+    for (int k = 0; k < 9; ++k) {
+      const std::string prefix = "link_" + std::to_string(k);
+      p.push_back({Truth(env, prefix + "_x_m"), Truth(env, prefix + "_y_m")});
+    }
+    EXPECT_THROW(Truth(env, "link_9_x_m"), std::out_of_range);
+    return p;
+  };
+  const auto check = [&](const char* when, bool straight) {
+    SCOPED_TRACE(when);
+    const std::vector<Xy> p = links();
+    EXPECT_DOUBLE_EQ(p[0].x, Truth(env, "head_x_m"));
+    EXPECT_DOUBLE_EQ(p[0].y, Truth(env, "head_y_m"));
+    for (size_t k = 1; k < p.size(); ++k) {
+      const double gap = std::hypot(p[k].x - p[k - 1].x, p[k].y - p[k - 1].y);
+      // The hinge sits at the middle of the shared face, 0.175 m from either centre, so the
+      // centres are 0.35 cos(angle / 2) apart (1.5 cm for the hinges' slack under load, up to
+      // 8 mm seen at the tail).
+      const double angle = env.Reading().proprioception[k - 1];
+      EXPECT_NEAR(gap, 0.35 * std::cos(angle / 2.0), 0.015) << "links " << k - 1 << " and " << k;
+      if (straight) {
+        EXPECT_NEAR(p[k].x, -0.35 * static_cast<double>(k), 1e-3);
+        EXPECT_NEAR(p[k].y, 0.0, 1e-3);
+      }
+    }
+  };
+  check("at reset", true);
+  RunGait(env, 1.0, 120);
+  check("after 6 s of a turning gait", false);
+  // The links moved with the head (not stuck at their reset places) and the body is bent: the
+  // head-to-tail chord is shorter than the stretched 2.8 m.
+  const std::vector<Xy> p = links();
+  const double chord = std::hypot(p[8].x - p[0].x, p[8].y - p[0].y);
+  std::printf("[ snake    ] after 6 s at b = 1: head (%.2f, %.2f), tail (%.2f, %.2f), chord "
+              "%.2f m\n",
+              p[0].x, p[0].y, p[8].x, p[8].y, chord);
+  EXPECT_GT(std::hypot(p[8].x + 8 * 0.35, p[8].y), 1.0);
+  EXPECT_GT(chord, 1.0);
+  EXPECT_LT(chord, 8 * 0.35 - 0.05);
 }
 
 TEST(SnakeEnv, InvalidActionThrows) {

@@ -5,6 +5,12 @@
 // for the same (episode, attempt, step) is counted as a duplicate and dropped. An episode is
 // complete when the reward that ends it has arrived and every step before it, and the final
 // observation, are present.
+//
+// Streaming (for on-policy learners, whose next batch waits for the steps of open episodes):
+// with SetStreaming(true) each transition is also handed out by TakeStreamed() as soon as its
+// observation, action, reward and next observation are present, in step order per attempt. A
+// streamed transition of an attempt that is later abandoned or fails has been handed out all
+// the same; the completed episode still lists every transition.
 
 #include <cstdint>
 #include <map>
@@ -79,6 +85,10 @@ class TransitionAssembler {
   // Episodes that became complete since the last call.
   std::vector<CompletedEpisode> TakeCompleted();
 
+  void SetStreaming(bool streaming) { streaming_ = streaming; }
+  // Transitions that became ready since the last call (streaming only).
+  std::vector<Transition> TakeStreamed();
+
   uint64_t Duplicates() const { return duplicates_; }
   uint64_t Stale() const { return stale_; }
   size_t Open() const { return open_.size(); }
@@ -90,12 +100,17 @@ class TransitionAssembler {
     std::map<uint32_t, StepAction> actions;
     std::map<uint32_t, StepReward> rewards;
     std::optional<uint32_t> length;  // number of actions, known once the last reward arrived
+    uint32_t streamed = 0;           // steps handed out by TakeStreamed()
   };
   Partial* Find(const EpisodeKey& key);
   void CheckComplete(const EpisodeKey& key);
+  void Stream(const EpisodeKey& key, Partial& p);
+  static Transition MakeTransition(const EpisodeKey& key, const Partial& p, uint32_t t);
 
   std::map<EpisodeKey, Partial> open_;
   std::vector<CompletedEpisode> completed_;
+  std::vector<Transition> streamed_;
+  bool streaming_ = false;
   uint64_t duplicates_ = 0;
   uint64_t stale_ = 0;
 };

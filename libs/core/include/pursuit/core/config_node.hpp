@@ -40,6 +40,9 @@ class ConfigNode {
   bool Has(const std::string& key) const;
   ConfigNode Child(const std::string& key) const;  // empty node when absent
   std::vector<std::string> Keys() const;
+  // The mappings of a YAML sequence under `key` (e.g. a track's segments), each with the path
+  // "key[i]"; empty when absent; a problem is recorded when it is not a list of mappings.
+  std::vector<ConfigNode> ChildList(const std::string& key) const;
 
   // Each getter returns `fallback` when the key is absent, and records a problem when present but
   // not convertible (or outside [lo, hi] for the ranged forms).

@@ -26,6 +26,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <iosfwd>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -97,11 +98,23 @@ class PpoLearner final : public Policy {
   // std::logic_error when nothing is buffered.
   PpoUpdateStats Update();
 
-  // Weights, Adam state, normaliser, RNG and counters (the rollout buffer is not saved: save
-  // between updates). Deserialize throws core::UsageError naming what does not match and leaves
-  // the learner unchanged.
+  // Checkpoints (magic "PURSPPO", format version 2) are self-describing: the configuration
+  // (sizes, hidden layers, action bounds, every hyperparameter, seed, Adam and normaliser
+  // settings), then weights, Adam state, normaliser, RNG and counters. The rollout buffer is not
+  // saved: save between updates.
   void Serialize(std::ostream& out) const;
+  // Restores a checkpoint into this learner. The stored observation_size, action_size and
+  // hidden_sizes must equal this learner's (the message lists each that differs); the other
+  // stored settings are ignored, so the learner keeps its own hyperparameters and bounds (a run
+  // may resume with another schedule). Also reads format version 1 (no stored configuration).
+  // Throws core::UsageError naming what is wrong and leaves the learner unchanged.
   void Deserialize(std::istream& in);
+  // A learner rebuilt from a checkpoint's stored configuration and state (exploration on, as a
+  // freshly constructed one). Throws core::UsageError for anything malformed: bad magic,
+  // unsupported format version (including 1, which stores no configuration: Deserialize it into
+  // a learner built with its configuration), an invalid or implausible configuration, a truncated
+  // or corrupt stream.
+  static std::unique_ptr<PpoLearner> Load(std::istream& in);
 
   const PpoConfig& Config() const { return config_; }
   const PpoNetworks& Networks() const { return nets_; }
@@ -119,6 +132,9 @@ class PpoLearner final : public Policy {
   using MatrixF = Eigen::MatrixXf;
 
   void NormalizeRows(const Matrix& observations, MatrixF& out) const;
+  // Reads everything after the configuration section into copies and commits them only when the
+  // whole checkpoint was read.
+  void ReadState(std::istream& in);
   void CheckObservations(const Matrix& observations, const char* what) const;
 
   PpoConfig config_;

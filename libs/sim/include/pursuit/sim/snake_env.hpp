@@ -21,7 +21,11 @@
 // 1024 steps.
 // Ground truth: head_x_m, head_y_m, target_x_m, target_y_m, distance_m, heading_rad (head link
 // yaw, CCW from +x), target_bearing_rad (target direction relative to the head's heading, + is
-// left), head_speed_mps.
+// left), head_speed_mps; then every link's centre on the ground plane, head first:
+// link_0_x_m, link_0_y_m, ..., link_<links-1>_x_m, link_<links-1>_y_m (link_8_* for the default
+// 9 links; link 0 is the head, so link_0_* equal head_*; neighbours are about link_length_m
+// apart). All positions in the world frame of snake_config.hpp (the snake starts along +x, head
+// at the origin; y left), metres.
 
 #include <memory>
 

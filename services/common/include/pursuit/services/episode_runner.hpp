@@ -37,6 +37,15 @@ struct RunnerCounters {
   uint64_t stale = 0;
 };
 
+// Optional extras of a run: streaming transitions (on-policy learners) and an early end.
+struct RunHooks {
+  // Called with every transition as soon as it is complete (see TransitionAssembler streaming).
+  std::function<void(std::vector<coord::Transition>&&)> on_transitions;
+  // Checked after every batch of samples: true ends the run; episodes still running are stopped
+  // (EpisodeCommand with stop = true) and not reported.
+  std::function<bool()> enough;
+};
+
 class EpisodeRunner {
  public:
   using OnEpisode = std::function<void(coord::CompletedEpisode&&)>;
@@ -47,7 +56,7 @@ class EpisodeRunner {
   // Blocks until every episode finished (committed or failed), `stop` is set, or no progress
   // was made for the timeout (throws std::runtime_error then).
   void Run(const std::vector<coord::EpisodeSpec>& episodes, const OnEpisode& on_episode,
-           const std::atomic<bool>& stop);
+           const std::atomic<bool>& stop, const RunHooks& hooks = {});
 
   const RunnerCounters& Counters() const { return counters_; }
 
@@ -55,7 +64,7 @@ class EpisodeRunner {
   using Event = std::variant<msg::Observation, msg::Action, msg::Reward>;
   // Adds slots of new simulators and re-queues the episodes of simulators that went away.
   void RefreshSimulators(coord::EpisodeScheduler& scheduler);
-  void Dispatch(const coord::Assignment& a);
+  void Dispatch(const coord::Assignment& a, bool stop = false);
 
   const PeerDirectory& peers_;
   RunnerOptions options_;

@@ -39,7 +39,10 @@ class EvaluatorService final : public Service {
 
  private:
   Counters CountersNow() const;
+  // Snake scenarios (evaluator_snake.cpp); throws like Handle's body.
+  msg::EvalReport HandleSnake(const msg::EvalRequest& request);
 
+  transport::Participant& participant_;
   std::string id_;
   EvaluatorOptions options_;
   PeerDirectory peers_;

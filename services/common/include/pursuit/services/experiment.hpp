@@ -10,6 +10,7 @@
 
 #include "pursuit/core/config_node.hpp"
 #include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/learn/ppo_config.hpp"
 #include "pursuit/learn/wfnn_config.hpp"
 #include "pursuit/sim/head_config.hpp"
 
@@ -36,9 +37,14 @@ struct ServicesSection {
   double wait_for_services_s = 30.0;
 };
 
-// How a learner service trains its learning behaviours (WFNN) on pooled experience.
+// How a learner service trains its learning behaviours (WFNN, PPO) on pooled experience.
 struct LearnerSection {
   learn::WfnnConfig wfnn;    // control period and action bounds follow the training scenario
+  // The experiment's top-level `ppo` section (Table 5.1 of seed 002). Observation and action
+  // sizes and bounds follow the training scenario's control mode; total_timesteps is
+  // ppo_iterations * timesteps_per_batch (the linear schedule's horizon).
+  learn::PpoConfig ppo;
+  int ppo_iterations = 550;  // seed 002 §5.3; `--set ppo.iterations=N` shortens a run
   double replay_ratio = 10;  // replay updates owed per transition received (seed 001: "replayed
                              // repeatedly"); the learner trains until it has paid them
   int min_replay = 200;      // no training before the buffer holds this many transitions
@@ -70,6 +76,26 @@ void ApplyHeadScenario(const core::ConfigNode& node, sim::HeadScenarioConfig& co
 
 // Calibration of the hand-coded head controllers for a scenario's camera, joint and rate.
 learn::PolicyOptions HeadPolicyOptions(const sim::HeadScenarioConfig& scenario);
+
+// What a policy needs to know of any scenario (head or snake): calibration of the hand-coded
+// controllers, and the observation and action sizes and bounds of a learner.
+struct ScenarioShape {
+  learn::PolicyOptions options;
+  int observation_size = 0;
+  int action_size = 0;
+  std::vector<double> action_low;
+  std::vector<double> action_high;
+};
+// Throws core::UsageError/ConfigError as the scenario builders do.
+ScenarioShape ShapeOfScenario(const std::string& scenario, const std::string& overrides_yaml,
+                              const std::string& origin);
+
+// Every known scenario name, head and snake.
+std::vector<std::string> KnownScenarios();
+
+// Learning behaviours that learn on-policy (PPO): their experience is streamed step by step and
+// their batches are exactly the steps acted by one policy version.
+bool IsOnPolicyBehaviour(const std::string& behaviour);
 
 // Names of the learning algorithms a learner trains (as opposed to fixed controllers).
 bool IsLearningBehaviour(const std::string& behaviour);

@@ -6,7 +6,10 @@
 // EpisodeCommand. Actions are computed in the DDS callback that delivers the observations, for
 // all of them at once. A learning behaviour (WFNN) adds every received transition, of any
 // behaviour, to its replay buffer and trains on its own thread; checkpoints are written on
-// request (topic pursuit/learner/checkpoint).
+// request (topic pursuit/learner/checkpoint). PPO, on-policy, is hosted by a
+// learn::PpoOnPolicyHost: it answers at most one batch of steps per policy version, holds the
+// observations that arrive beyond it, pairs the streamed transitions of its own steps with what
+// it recorded when acting, updates, and answers the held observations with the new version.
 
 #include <atomic>
 #include <condition_variable>
@@ -22,6 +25,7 @@
 #include "pursuit/learn/policy.hpp"
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/msg/experiencePubSubTypes.h"
+#include "pursuit/learn/ppo_on_policy.hpp"
 #include "pursuit/learn/wfnn.hpp"
 #include "pursuit/msg/learnerPubSubTypes.h"
 #include "pursuit/services/experiment.hpp"
@@ -55,6 +59,14 @@ class LearnerService final : public Service {
   // own thread, never blocking action selection).
   void TrainLoop();
   msg::CheckpointReply WriteCheckpoint(const msg::CheckpointRequest& request);
+  // PPO: acts on as many rows as the batch's quota allows, holds the rest in ppo_held_.
+  void ActPpo(const std::vector<const msg::Observation*>& rows);
+  // PPO: pairs streamed transitions with the recorded steps; after an update, answers the held
+  // observations. Called with mutex_ held.
+  void PpoOutcomes(const std::vector<msg::Transition>& transitions);
+  void AfterPpoUpdate(const learn::PpoUpdateStats& stats);
+  void ReleaseHeldPpo();
+  void PpoWatchdog();
 
   std::string id_;
   std::set<std::string> behaviours_;
@@ -78,6 +90,14 @@ class LearnerService final : public Service {
   double updates_owed_ = 0.0;  // guarded by train_mutex_
   std::atomic<uint64_t> updates_{0};
   std::thread trainer_;
+  std::unique_ptr<learn::PpoOnPolicyHost> ppo_;  // guarded by mutex_
+  std::vector<msg::Observation> ppo_held_;       // beyond the batch's quota, until the update
+  std::atomic<int64_t> ppo_iterations_{0};
+  std::atomic<unsigned> ppo_version_{0};
+  std::atomic<uint64_t> ppo_held_count_{0};
+  std::atomic<double> ppo_last_entropy_{0.0};
+  std::atomic<double> ppo_last_kl_{0.0};
+  std::thread ppo_watchdog_;
   transport::Writer<msg::ActionPubSubType> actions_out_;
   transport::Reader<msg::EpisodeCommandPubSubType> command_reader_;
   transport::Reader<msg::ObservationPubSubType> observation_reader_;

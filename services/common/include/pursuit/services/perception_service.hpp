@@ -1,7 +1,11 @@
 #pragma once
-// Perception service: SensorFrame -> Observation. Keeps one head feature extractor (template
-// tracker) per env, reset when a new episode attempt starts. The observation is the head state of
-// seed 000 Fig. 4: [theta, theta_dot, x_px, dx_pxps, visible]. Malformed or oversize frames are
+// Perception service: SensorFrame -> Observation, by the frame's robot:
+//   head  (mono8, 2 proprioception values): one head feature extractor (template tracker) per
+//         env, reset when a new episode attempt starts; the observation is the head state of
+//         seed 000 Fig. 4: [theta, theta_dot, x_px, dx_pxps, visible];
+//   snake (bgr8, 17 proprioception values): stateless, seed 002 §4.1.3: the one-hot red pixels
+//         of the row above the ground, then the proprioception (49 values).
+// Malformed or oversize frames are
 // refused and counted; no observation is published for them. Frames are processed in the DDS
 // callback that delivers them: one thread hand-off less per control step.
 
@@ -13,6 +17,7 @@
 
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/perception/head_features.hpp"
+#include "pursuit/perception/snake_features.hpp"
 #include "pursuit/services/service.hpp"
 #include "pursuit/services/status_board.hpp"
 
@@ -21,6 +26,7 @@ namespace pursuit::services {
 struct PerceptionOptions {
   std::string service_id;
   perception::HeadFeatureConfig features;
+  perception::SnakeFeatureConfig snake;
 };
 
 class PerceptionService final : public Service {
@@ -38,6 +44,9 @@ class PerceptionService final : public Service {
     perception::HeadFeatureExtractor extractor;
   };
   Counters CountersNow() const;
+  bool ProcessHead(const msg::SensorFrame& frame, const cv::Mat& image, msg::Observation& out);
+  bool ProcessSnake(const msg::SensorFrame& frame, const cv::Mat& image, msg::Observation& out);
+  bool Refuse(const msg::SensorFrame& frame, const std::string& error);
 
   std::string id_;
   PerceptionOptions options_;

@@ -42,6 +42,7 @@ class SimulatorService final : public Service {
     std::string actor;
     std::string env_key;  // scenario + overrides the env was built for
     std::unique_ptr<sim::Env> env;
+    std::string robot;  // "head" or "snake", sent with every frame
   };
 
   void OnCommand(const msg::EpisodeCommand& command);

@@ -1,0 +1,60 @@
+#include "pursuit/eval/snake_metrics.hpp"
+
+#include <cmath>
+
+namespace pursuit::eval {
+
+SnakeSummary SummariseSnake(const std::vector<std::vector<SnakeEpisodeResult>>& per_repeat) {
+  SnakeSummary s;
+  s.repeats = static_cast<int>(per_repeat.size());
+  s.episodes = per_repeat.empty() ? 0 : static_cast<int>(per_repeat.front().size());
+
+  double length_sum = 0.0;
+  double return_sum = 0.0;
+  size_t all_episodes = 0;
+  s.success_per_repeat.reserve(per_repeat.size());
+  for (const auto& repeat : per_repeat) {
+    int successes = 0;
+    for (const SnakeEpisodeResult& e : repeat) {
+      successes += e.success ? 1 : 0;
+      length_sum += e.length;
+      return_sum += e.total_reward;
+    }
+    all_episodes += repeat.size();
+    s.success_per_repeat.push_back(
+        repeat.empty() ? 0.0 : static_cast<double>(successes) / static_cast<double>(repeat.size()));
+  }
+  if (!s.success_per_repeat.empty()) {
+    double sum = 0.0;
+    for (double r : s.success_per_repeat) sum += r;
+    const auto n = static_cast<double>(s.success_per_repeat.size());
+    s.success_mean = sum / n;
+    double ss = 0.0;
+    for (double r : s.success_per_repeat) ss += (r - s.success_mean) * (r - s.success_mean);
+    s.success_std = std::sqrt(ss / n);
+  }
+  if (all_episodes > 0) {
+    s.mean_episode_length = length_sum / static_cast<double>(all_episodes);
+    s.mean_return = return_sum / static_cast<double>(all_episodes);
+  }
+  return s;
+}
+
+nlohmann::json ToJson(const SnakeSummary& summary) {
+  const auto number_or_null = [](double v) -> nlohmann::json {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  nlohmann::json j = nlohmann::json::object();
+  j["success_mean"] = number_or_null(summary.success_mean);
+  j["success_std"] = number_or_null(summary.success_std);
+  j["episodes"] = summary.episodes;
+  j["repeats"] = summary.repeats;
+  j["mean_episode_length"] = number_or_null(summary.mean_episode_length);
+  j["mean_return"] = number_or_null(summary.mean_return);
+  nlohmann::json rates = nlohmann::json::array();
+  for (double r : summary.success_per_repeat) rates.push_back(number_or_null(r));
+  j["success_per_repeat"] = std::move(rates);
+  return j;
+}
+
+}  // namespace pursuit::eval
