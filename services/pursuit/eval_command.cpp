@@ -10,14 +10,20 @@
 #include "pursuit/services/coordinator.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/report.hpp"
+#include "pursuit/services/snake_scenario.hpp"
+#include "pursuit/services/snake_trace.hpp"
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/sim/head_config.hpp"
 
 namespace pursuit::cli {
 
 void AddEvalOptions(CLI::App& cmd, EvalArgs& args) {
-  cmd.add_option("--policy", args.policy, "built-in controller (proportional, tpm, wfnn = untrained) or checkpoint path")->required();
-  cmd.add_option("--scenario", args.scenario, "scenario name (head/static, head/swing)")
+  cmd.add_option("--policy", args.policy,
+                 "built-in controller (tpm, proportional for the head; gait-steer for the snake; "
+                 "wfnn, ppo = untrained) or checkpoint path")
+      ->required();
+  cmd.add_option("--scenario", args.scenario,
+                 "scenario name (head/static, head/swing, snake/train, snake/eval)")
       ->required();
   cmd.add_option("--episodes", args.episodes, "episodes per repeat")->check(CLI::Range(1, 1000000));
   cmd.add_option("--repeats", args.repeats, "independent repeats (success_std is over these)")
@@ -41,14 +47,20 @@ int RunEval(EvalArgs& args) {
   return services::GuardedMain("pursuit eval", [&] {
     core::SetupLogging(args.flags.log_level);
     // Check names here, before any process starts, with the accepted values in the message.
-    sim::DefaultHeadScenario(args.scenario);
-    learn::LoadPolicy(args.policy, {}, learn::kHeadObservationSize, 1);
+    bool known = false;
+    for (const auto& s : services::KnownScenarios()) known = known || s == args.scenario;
+    if (!known) {
+      throw core::UsageError("unknown scenario '" + args.scenario + "'; known scenarios: " +
+                             core::JoinNames(services::KnownScenarios()));
+    }
     std::string overrides;
     if (!args.experiment.empty()) {
       overrides = services::ScenarioOverrides(
           services::LoadExperiment(args.experiment, args.sets), args.scenario);
     }
-    services::BuildHeadScenario(args.scenario, overrides, "scenario overrides");
+    const services::ScenarioShape shape =
+        services::ShapeOfScenario(args.scenario, overrides, "scenario overrides");
+    learn::LoadPolicy(args.policy, shape.options, shape.observation_size, shape.action_size);
 
     std::string out = args.out;
     if (out.empty()) {
@@ -76,6 +88,14 @@ int RunEval(EvalArgs& args) {
         static_cast<uint32_t>(args.episodes), static_cast<uint32_t>(args.repeats), args.seed,
         3600.0);
     core::WriteFileAtomic(out, result.dump(2) + "\n");
+    std::vector<std::string> pictures;
+    if (services::IsSnakeScenario(args.scenario) && result.contains("trace")) {
+      // The first episode as a trajectory plot and a video, beside the stored answer.
+      const std::string prefix = out.substr(0, out.size() - (out.size() > 5 && out.ends_with(".json") ? 5 : 0)) + ".";
+      pictures = services::WriteSnakeTraceFiles(prefix, args.policy + " on " + args.scenario,
+                                                 services::SnakeTraceFromJson(result["trace"]),
+                                                 20.0);
+    }
     result.erase("trace");
     if (args.json) {
       std::printf("%s\n", result.dump(2).c_str());
@@ -84,6 +104,7 @@ int RunEval(EvalArgs& args) {
       table[args.policy][args.scenario] = result;
       std::printf("%s", services::FormatEvalTable(table).c_str());
       std::printf("stored: %s\n", out.c_str());
+      for (const auto& p : pictures) std::printf("first episode: %s\n", p.c_str());
     }
     for (auto& c : children) c.Stop();
     return 0;

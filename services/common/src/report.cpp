@@ -1,21 +1,27 @@
 #include "pursuit/services/report.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
 #include "pursuit/eval/plot.hpp"
 #include "pursuit/services/head_trace.hpp"
+#include "pursuit/services/snake_trace.hpp"
 
 namespace pursuit::services {
 
 namespace {
 
-const std::vector<std::string> kMetricNames{"success_mean",       "success_std",
-                                            "position_bias_px",   "position_std_px",
-                                            "velocity_bias_pxps", "velocity_std_pxps",
-                                            "lag_s",              "settle_s",
-                                            "overshoot_px"};
+const std::vector<std::string> kHeadMetricNames{"success_mean",       "success_std",
+                                                "position_bias_px",   "position_std_px",
+                                                "velocity_bias_pxps", "velocity_std_pxps",
+                                                "lag_s",              "settle_s",
+                                                "overshoot_px"};
+const std::vector<std::string> kSnakeMetricNames{"success_mean", "success_std", "episodes",
+                                                 "repeats", "mean_episode_length", "mean_return"};
+
+bool IsSnakeResult(const nlohmann::json& r) { return r.contains("mean_episode_length"); }
 
 std::string Num(const nlohmann::json& v) {
   if (!v.is_number()) return "-";
@@ -77,15 +83,25 @@ std::string SafeName(std::string s) {
 }  // namespace
 
 std::string FormatEvalTable(const nlohmann::json& eval_by_policy) {
+  // One table per robot: head and snake results have different metrics.
   std::ostringstream os;
-  os << std::left << std::setw(14) << "policy" << std::setw(13) << "scenario";
-  for (const auto& m : kMetricNames) os << std::setw(12) << m.substr(0, 11);
-  os << "\n";
-  for (const auto& [policy, scenarios] : eval_by_policy.items()) {
-    for (const auto& [scenario, r] : scenarios.items()) {
-      os << std::setw(14) << policy << std::setw(13) << scenario;
-      for (const auto& m : kMetricNames) os << std::setw(12) << (r.contains(m) ? Num(r[m]) : "-");
-      os << "\n";
+  for (const bool snake : {false, true}) {
+    const auto& names = snake ? kSnakeMetricNames : kHeadMetricNames;
+    bool header = false;
+    for (const auto& [policy, scenarios] : eval_by_policy.items()) {
+      for (const auto& [scenario, r] : scenarios.items()) {
+        if (IsSnakeResult(r) != snake) continue;
+        if (!header) {
+          if (os.tellp() > 0) os << "\n";
+          os << std::left << std::setw(14) << "policy" << std::setw(13) << "scenario";
+          for (const auto& m : names) os << std::setw(12) << m.substr(0, 11);
+          os << "\n";
+          header = true;
+        }
+        os << std::setw(14) << policy << std::setw(13) << scenario;
+        for (const auto& m : names) os << std::setw(12) << (r.contains(m) ? Num(r[m]) : "-");
+        os << "\n";
+      }
     }
   }
   return os.str();
@@ -109,6 +125,26 @@ void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
                        {"mean episode reward per batch", "environment steps", "reward"},
                        {{"mean reward", x, y, {200, 60, 20}}});
     md << "## Training\n\n![training reward](training_reward.png)\n\n";
+    if (curve.front().size() >= 8) {
+      // PPO rows (seed 002 Figs. 5.4, 5.5): episode length of the last 100 episodes and
+      // episodes finished per iteration.
+      std::vector<double> it;
+      std::vector<double> length;
+      std::vector<double> per_iteration;
+      for (const auto& row : curve) {
+        it.push_back(row[0]);
+        length.push_back(row[6]);
+        per_iteration.push_back(row[7]);
+      }
+      eval::WritePlotPng(run.File("training_episode_length.png"),
+                         {"mean episode length of the last 100 episodes", "iteration", "steps"},
+                         {{"mean episode length", it, length, {30, 140, 30}}});
+      eval::WritePlotPng(run.File("training_episodes_per_iteration.png"),
+                         {"episodes finished per iteration", "iteration", "episodes"},
+                         {{"episodes", it, per_iteration, {20, 20, 200}}});
+      md << "![episode length](training_episode_length.png)\n"
+         << "![episodes per iteration](training_episodes_per_iteration.png)\n\n";
+    }
   }
   if (report.contains("eval_by_policy")) {
     md << "## Evaluation\n\n```\n" << FormatEvalTable(report["eval_by_policy"]) << "```\n\n";
@@ -117,6 +153,17 @@ void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
         if (!r.contains("trace") || r["trace"].is_null()) continue;
         const std::string title = policy + " on " + scenario;
         md << "### " << title << " (first episode)\n\n";
+        if (IsSnakeResult(r)) {
+          const std::string stem = SafeName(policy + "_" + scenario) + "_";
+          for (const auto& f : WriteSnakeTraceFiles(run.File(stem), title,
+                                                    SnakeTraceFromJson(r["trace"]), 20.0)) {
+            const std::string name = std::filesystem::path(f).filename().string();
+            md << (name.ends_with(".png") ? "![" + name + "](" + name + ")\n"
+                                          : "[video: " + name + "](" + name + ")\n");
+          }
+          md << "\n";
+          continue;
+        }
         for (const auto& f :
              PlotTrace(run, SafeName(policy + "_" + scenario), title, TraceFromJson(r["trace"]))) {
           md << "![" << f << "](" << f << ")\n";

@@ -290,11 +290,11 @@ TEST(SnakeEnv, IndirectPlusScalesAreClipped) {
   SnakeScenarioConfig c = Open(SnakeControlMode::kIndirectPlus);
   c.gait.head_correction = SnakeHeadCorrection::kNone;
   SnakeEnv still(c);
-  const double zero_amplitude[3] = {0.0, 1.0, -3.0};  // amplitude scale clipped to 0
+  const double zero_amplitude[3] = {0.0, 0.0, -3.0};  // amplitude scale 1 - 3 clipped to 0
   for (int k = 0; k < 20; ++k) still.Step(zero_amplitude);
   for (int j = 0; j < 8; ++j) EXPECT_NEAR(still.Reading().proprioception[8 + j], 0.0, 1e-12);
   SnakeEnv biased(c);
-  const double far_bias[3] = {-50.0, 1.0, 0.0};  // b clipped to -10: offset -0.035 rad
+  const double far_bias[3] = {-50.0, 0.0, -1.0};  // b clipped to -10: offset -0.035 rad
   for (int k = 0; k < 20; ++k) biased.Step(far_bias);
   const double ramp = 1.0 - std::exp(-0.3 * 1.0);  // t = 1 s
   for (int j = 0; j < 8; ++j) {

@@ -27,10 +27,10 @@ enum class SnakeControlMode {
   // 1 value: the gait's bias b, clipped to [-10, 10] (seed 002 §4.2); the gait of eqs. 3.1-3.3
   // runs inside the env at every physics step with Table 3.1's other parameters.
   kIndirect,
-  // 3 values: bias b in [-10, 10], frequency scale in [min_frequency_scale, max_frequency_scale]
-  // (multiplies omega; the phase is integrated, so changing it never jumps the wave), amplitude
-  // scale in [min_amplitude_scale, max_amplitude_scale] (multiplies every A_i). Each is clipped to
-  // its range. Our extension: the thesis' conclusion asks for exactly this control.
+  // 3 values: bias b in [-10, 10], then frequency scale - 1 and amplitude scale - 1 (0 is Table
+  // 3.1's gait). The frequency scale in [min_frequency_scale, max_frequency_scale] multiplies
+  // omega (the phase is integrated, so changing it never jumps the wave); the amplitude scale in
+  // [min_amplitude_scale, max_amplitude_scale] multiplies every A_i. Each is clipped to its range. Our extension: the thesis' conclusion asks for exactly this control.
   kIndirectPlus,
 };
 

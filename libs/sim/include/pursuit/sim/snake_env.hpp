@@ -9,7 +9,9 @@
 // then the target advances (eq. 5.1 against the new head position); then the image is rendered.
 //
 // Action: kDirect 8 joint targets (rad, clipped to +-90 deg); kIndirect [b] (clipped to
-// [-10, 10]); kIndirectPlus [b, frequency scale, amplitude scale] (each clipped to its range).
+// [-10, 10]); kIndirectPlus [b, frequency scale - 1, amplitude scale - 1] (each scale clipped to
+// its range; offsets from 1 so that an all-zero action is Table 3.1's gait, where a fresh
+// Gaussian policy starts).
 // Wrong size or a non-finite value throws std::invalid_argument.
 // Image: CV_8UC3, BGR channel order, 32x32 (SnakeCameraConfig).
 // Proprioception (17 values for 8 joints): joint angles (rad, joint 0 nearest the head), the
