@@ -14,7 +14,10 @@
 
 namespace pursuit::cli {
 
-int PrivateDomain() { return 100 + static_cast<int>(::getpid() % 100); }
+// Domains 200-232 are kept for runs that start their own services; the tests use fixed domains
+// below 200, so a test never meets a user's run (which corrupted a run once: its learner took
+// the test's experience).
+int PrivateDomain() { return 200 + static_cast<int>(::getpid() % 33); }
 
 void AddTrainOptions(CLI::App& cmd, TrainArgs& args) {
   cmd.add_option("experiment", args.experiment, "experiment YAML, e.g. deploy/experiments/head-tpm.yaml")

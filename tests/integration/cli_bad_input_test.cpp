@@ -37,7 +37,7 @@ TEST(CliBadInput, EveryBadKeyIsReportedAtOnce) {
   const auto r = Train(path);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find(path + ":3: train.scenario: unknown scenario 'head/nope'; known "
-                                 "scenarios: head/static, head/swing"),
+                                 "scenarios: head/static, head/swing, snake/train, snake/eval"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find(path + ":4: train.behaviour: unknown policy 'pid'; known policies: "
@@ -47,6 +47,49 @@ TEST(CliBadInput, EveryBadKeyIsReportedAtOnce) {
   EXPECT_NE(r.output.find(path + ":5: train.episodes"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(path + ":6: services.slots: expected an integer"), std::string::npos)
       << r.output;
+}
+
+TEST(CliBadInput, EveryBadSnakeScenarioKeyIsReportedAtOnce) {
+  const auto path = WriteFile(FreshDir("snake-keys") + "/bad.yaml",
+                              "name: x\n"
+                              "train: {scenario: snake/train, behaviour: ppo}\n"
+                              "scenarios:\n"
+                              "  snake/train:\n"
+                              "    mode: sideways\n"
+                              "    track:\n"
+                              "      segments:\n"
+                              "        - {kind: spiral}\n"
+                              "        - {length_m: 3}\n"
+                              "        - {kind: random-periods, period_min_steps: 50,"
+                              " period_max_steps: 10}\n");
+  const auto r = Train(path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(path + ":5: scenarios.snake/train.mode: unknown value 'sideways'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("accepted: direct, indirect, indirect-plus"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(path + ":8: scenarios.snake/train.track.segments[0].kind"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("segments[1].kind: required"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(path + ":10: scenarios.snake/train.track.segments[2].period_min_steps: "
+                                 "must not exceed period_max_steps"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(CliBadInput, BehaviourOfTheOtherRobotIsRefused) {
+  const auto path = WriteFile(FreshDir("snake-wfnn") + "/bad.yaml",
+                              "name: x\ntrain: {scenario: snake/train, behaviour: wfnn}\n");
+  auto r = Train(path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("train.behaviour: wfnn learns the head scenarios only"),
+            std::string::npos)
+      << r.output;
+  r = Train(SourceDir() + "/deploy/experiments/head-tpm.yaml", "--set train.behaviour=ppo");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("ppo acts in the snake scenarios only"), std::string::npos) << r.output;
 }
 
 TEST(CliBadInput, BadOverrideIsRejected) {
@@ -60,7 +103,7 @@ TEST(CliBadInput, BadOverrideIsRejected) {
 TEST(CliBadInput, EvalUnknownScenarioAndPolicyListTheKnownOnes) {
   auto r = RunCommand(Bin("pursuit") + " eval --policy tpm --scenario head/nope --domain 143");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("known scenarios: head/static, head/swing"), std::string::npos)
+  EXPECT_NE(r.output.find("known scenarios: head/static, head/swing, snake/train, snake/eval"), std::string::npos)
       << r.output;
   r = RunCommand(Bin("pursuit") + " eval --policy pid --scenario head/swing --domain 143");
   EXPECT_EQ(r.exit_code, 2);
@@ -130,6 +173,11 @@ TEST(CliBadInput, CheckpointOfAnotherStateSizeIsRefused) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("checkpoint " + path), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("3"), std::string::npos) << r.output;
+  // A head learner for the snake's 49 observations.
+  const auto snake = RunCommand(Bin("pursuit") + " eval --policy " + path +
+                                " --scenario snake/eval --episodes 1 --domain 144");
+  EXPECT_EQ(snake.exit_code, 2);
+  EXPECT_NE(snake.output.find("checkpoint " + path), std::string::npos) << snake.output;
 }
 
 }  // namespace

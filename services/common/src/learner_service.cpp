@@ -343,12 +343,12 @@ void LearnerService::ActOn(std::vector<msg::Observation>& batch) {
   }
   // Observations whose command has not arrived yet wait for it (bounded: stale ones of other
   // runs must not pile up).
+  // Appended, not assigned: ActOn also runs for released PPO observations while others wait.
   constexpr size_t kMaxWaiting = 4096;
-  if (still_waiting.size() > kMaxWaiting) {
-    still_waiting.erase(still_waiting.begin(),
-                        still_waiting.end() - static_cast<ptrdiff_t>(kMaxWaiting));
+  for (auto& o : still_waiting) waiting_.push_back(std::move(o));
+  if (waiting_.size() > kMaxWaiting) {
+    waiting_.erase(waiting_.begin(), waiting_.end() - static_cast<ptrdiff_t>(kMaxWaiting));
   }
-  waiting_ = std::move(still_waiting);
 }
 
 void LearnerService::OnCommand(msg::EpisodeCommand&& command) {
