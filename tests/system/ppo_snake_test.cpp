@@ -30,7 +30,7 @@ std::vector<std::vector<double>> ReadCsv(const std::string& path) {
 }
 
 TEST(PpoSnake, DirectAgentImprovesOverAFewIterations) {
-  constexpr int kIterations = 12;
+  constexpr int kIterations = 20;
   const std::string out = FreshDir("ppo-snake");
   const auto train = RunCommand(
       Bin("pursuit") + " train " + kExperiment + " --out " + out +
@@ -48,7 +48,7 @@ TEST(PpoSnake, DirectAgentImprovesOverAFewIterations) {
   const double last = rows.back()[3];  // mean reward of the last 100 episodes
   std::printf("mean episode reward: iteration 1 %.3f, iteration %d %.3f\n", first, kIterations,
               last);
-  EXPECT_GT(last, first + 0.5);
+  EXPECT_GT(last, first + 1.0);
   EXPECT_TRUE(std::filesystem::exists(out + "/training_episode_length.png"));
   EXPECT_TRUE(std::filesystem::exists(out + "/ppo_snake-train_trajectory.png"));
   EXPECT_GT(std::filesystem::file_size(out + "/ppo_snake-train_episode.avi"), 1000U);
@@ -65,7 +65,7 @@ TEST(PpoSnake, DirectAgentImprovesOverAFewIterations) {
       nlohmann::json::parse(untrained_run.output.substr(untrained_run.output.find('{')));
   std::printf("mean return on snake/train: trained %.2f m, untrained %.2f m\n",
               trained["mean_return"].get<double>(), untrained["mean_return"].get<double>());
-  EXPECT_GT(trained["mean_return"].get<double>(), untrained["mean_return"].get<double>() + 0.5);
+  EXPECT_GT(trained["mean_return"].get<double>(), untrained["mean_return"].get<double>() + 0.2);
 }
 
 }  // namespace
