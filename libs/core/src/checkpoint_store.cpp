@@ -694,6 +694,10 @@ CheckpointStore::CheckpointStore(std::string directory, int keep_last, std::stri
   }
 }
 
+std::string CheckpointStore::PartPath(uint64_t seq, const std::string& part) const {
+  return (std::filesystem::path(directory_) / FileName(seq, part)).string();
+}
+
 uint64_t CheckpointStore::Save(const std::vector<CheckpointPart>& parts) {
   ValidateParts(directory_, parts, latest_part_);
   const fs::path dir(directory_);

@@ -1,5 +1,6 @@
 #pragma once
-// RAII for ODE objects: every dWorldID, dSpaceID, dBodyID and dJointID is owned by a unique_ptr
+// RAII for ODE objects: every dWorldID, dSpaceID, dBodyID, dJointID, dGeomID and dJointGroupID
+// is owned by a unique_ptr
 // whose deleter destroys it. Declare owners in creation order (world, bodies, joints) so they are
 // destroyed in reverse, before the world that holds them.
 
@@ -26,11 +27,19 @@ struct BodyDeleter {
 struct JointDeleter {
   void operator()(dJointID joint) const { dJointDestroy(joint); }
 };
+struct GeomDeleter {
+  void operator()(dGeomID geom) const { dGeomDestroy(geom); }
+};
+struct JointGroupDeleter {
+  void operator()(dJointGroupID group) const { dJointGroupDestroy(group); }
+};
 
 using World = std::unique_ptr<std::remove_pointer_t<dWorldID>, WorldDeleter>;
 using Space = std::unique_ptr<std::remove_pointer_t<dSpaceID>, SpaceDeleter>;
 using Body = std::unique_ptr<std::remove_pointer_t<dBodyID>, BodyDeleter>;
 using Joint = std::unique_ptr<std::remove_pointer_t<dJointID>, JointDeleter>;
+using Geom = std::unique_ptr<std::remove_pointer_t<dGeomID>, GeomDeleter>;
+using JointGroup = std::unique_ptr<std::remove_pointer_t<dJointGroupID>, JointGroupDeleter>;
 
 inline World MakeWorld() {
   EnsureInitialised();
@@ -39,5 +48,12 @@ inline World MakeWorld() {
 inline Body MakeBody(dWorldID world) { return Body(dBodyCreate(world)); }
 // A hinge in no joint group (destroyed individually by its owner).
 inline Joint MakeHinge(dWorldID world) { return Joint(dJointCreateHinge(world, nullptr)); }
+// A simple space that does not destroy its geoms (their owners do).
+inline Space MakeSimpleSpace() {
+  Space space(dSimpleSpaceCreate(nullptr));
+  dSpaceSetCleanup(space.get(), 0);
+  return space;
+}
+inline JointGroup MakeJointGroup() { return JointGroup(dJointGroupCreate(0)); }
 
 }  // namespace pursuit::sim::ode

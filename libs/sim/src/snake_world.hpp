@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "pursuit/sim/snake_config.hpp"
-#include "snake_ode_handles.hpp"
+#include "ode_handles.hpp"
 
 namespace pursuit::sim {
 

@@ -2,10 +2,13 @@
 
 #include <chrono>
 #include <deque>
+#include <filesystem>
+#include <set>
 #include <map>
 #include <sstream>
 #include <thread>
 
+#include "pursuit/core/checkpoint_store.hpp"
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
@@ -31,25 +34,35 @@ double SumOverLearners(const PeerDirectory& peers, const std::string& counter) {
   for (const auto& s : peers.Live("learner")) total += CounterValue(s, counter, 0);
   return total;
 }
-// Asks the learner for a checkpoint of `behaviour` at `path` (it first pays its replay debt).
-nlohmann::json RequestCheckpoint(transport::Participant& participant, const std::string& client_id,
-                                 const std::string& behaviour, const std::string& path) {
-  transport::Requester<msg::CheckpointRequestPubSubType, msg::CheckpointReplyPubSubType> requester(
-      participant, "pursuit/learner/checkpoint", client_id);
-  if (!requester.WaitForService(std::chrono::seconds(15))) {
+using CheckpointRequester =
+    transport::Requester<msg::CheckpointRequestPubSubType, msg::CheckpointReplyPubSubType>;
+
+// Asks the learner to write (or restore) a checkpoint; a write first waits for the experience
+// the ledger counts and pays the replay debt. Throws with the learner's error.
+msg::CheckpointReply CallLearner(CheckpointRequester& requester, const msg::CheckpointRequest& request,
+                                 double wait_for_service_s) {
+  if (!requester.WaitForService(
+          std::chrono::milliseconds(static_cast<int64_t>(wait_for_service_s * 1000.0)))) {
     throw std::runtime_error("no learner answers checkpoint requests on the domain");
   }
-  msg::CheckpointRequest request;
-  request.behaviour(behaviour);
-  request.path(path);
   const auto reply = requester.Call(request, std::chrono::seconds(900));
-  if (!reply) throw std::runtime_error("the learner did not write checkpoint " + path + " in time");
-  if (reply->status() != 0) throw std::runtime_error("checkpoint " + path + ": " + reply->error());
-  return {{"path", reply->path()},
-          {"replay_updates", reply->updates()},
-          {"replay_transitions", reply->transitions()},
-          {"policy_version", reply->version()}};
+  const std::string what = request.restore() ? "restore checkpoint from " : "checkpoint ";
+  if (!reply) throw std::runtime_error("the learner did not " + std::string(request.restore() ? "restore" : "write") + " checkpoint " + request.path() + " in time");
+  if (reply->status() != 0) throw std::runtime_error(what + request.path() + ": " + reply->error());
+  return *reply;
 }
+
+nlohmann::json CheckpointJson(const msg::CheckpointReply& reply) {
+  return {{"path", reply.path()},
+          {"seq", reply.seq()},
+          {"sha256", reply.sha256()},
+          {"write_s", reply.seconds()},
+          {"replay_updates", reply.updates()},
+          {"replay_transitions", reply.transitions()},
+          {"policy_version", reply.version()}};
+}
+
+constexpr int kLedgerFormat = 1;
 
 }  // namespace
 
@@ -72,6 +85,44 @@ void WaitForServices(const PeerDirectory& peers, const std::vector<std::string>&
   }
   throw std::runtime_error("no live " + core::JoinNames(missing) + " service on the domain after " +
                            std::to_string(static_cast<int>(timeout_s)) + " s" + refused);
+}
+
+ResumePoint LoadResumePoint(const std::string& run_dir) {
+  ResumePoint point;
+  point.started_at = core::MonotonicSeconds();
+  const std::string dir = run_dir + "/checkpoints";
+  if (!std::filesystem::is_directory(dir)) {
+    throw core::UsageError("--resume " + run_dir + ": no checkpoints directory (" + dir +
+                           "); only runs of a learning behaviour write checkpoints");
+  }
+  const core::CheckpointStore store(dir, 3, "learner");
+  const auto loaded = store.LoadNewestValid();
+  point.rejected = store.Warnings();
+  if (!loaded) {
+    std::string why = point.rejected.empty() ? " (no checkpoint files)" : "";
+    for (const auto& w : point.rejected) why += "\n  rejected: " + w;
+    throw core::UsageError("--resume " + run_dir + ": no valid checkpoint in " + dir + why);
+  }
+  point.seq = loaded->seq;
+  point.learner_path = store.PartPath(loaded->seq, "learner");
+  const auto ledger = loaded->parts.find("ledger");
+  if (ledger == loaded->parts.end()) {
+    throw core::UsageError("--resume " + run_dir + ": checkpoint " + std::to_string(loaded->seq) +
+                           " has no ledger part (" + store.PartPath(loaded->seq, "ledger") + ")");
+  }
+  try {
+    point.ledger = nlohmann::json::parse(ledger->second);
+    if (point.ledger.value("format", 0) != kLedgerFormat) {
+      throw std::runtime_error("format " + point.ledger.value("format", nlohmann::json()).dump() +
+                               ", expected " + std::to_string(kLedgerFormat));
+    }
+    (void)point.ledger.at("episodes").size();
+  } catch (const std::exception& e) {
+    throw core::UsageError("--resume " + run_dir + ": ledger " +
+                           store.PartPath(loaded->seq, "ledger") + " is unusable: " + e.what());
+  }
+  for (const auto& w : point.rejected) core::Logger("coordinator")->warn("resume: {}", w);
+  return point;
 }
 
 nlohmann::json RequestEvaluation(transport::Participant& participant, const std::string& client_id,

@@ -247,7 +247,8 @@ Experiment LoadExperiment(const std::string& file, const std::vector<std::string
   e.seed = static_cast<uint64_t>(root.GetInt("seed", 1, 0, 2147483647));
 
   const auto train = root.Child("train");
-  train.RejectUnknownKeys({"scenario", "behaviour", "episodes", "episodes_per_batch"});
+  train.RejectUnknownKeys(
+      {"scenario", "behaviour", "episodes", "episodes_per_batch", "checkpoint_every"});
   e.train.scenario = train.GetString("scenario", e.train.scenario);
   CheckScenarioName(train, "scenario", e.train.scenario);
   e.train.behaviour = train.GetString("behaviour", e.train.behaviour);
@@ -255,6 +256,8 @@ Experiment LoadExperiment(const std::string& file, const std::vector<std::string
   e.train.episodes = train.GetInt("episodes", e.train.episodes, 0, 10000000);
   e.train.episodes_per_batch =
       train.GetInt("episodes_per_batch", e.train.episodes_per_batch, 1, 100000);
+  e.train.checkpoint_every =
+      train.GetInt("checkpoint_every", e.train.checkpoint_every, 0, 10000000);
 
   const auto eval = root.Child("eval");
   eval.RejectUnknownKeys({"scenarios", "policies", "episodes", "repeats"});

@@ -4,7 +4,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "pursuit/core/atomic_file.hpp"
+#include "pursuit/core/checkpoint_store.hpp"
+#include "pursuit/core/sha256.hpp"
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
@@ -16,6 +17,10 @@
 namespace pursuit::services {
 
 using transport::Purpose;
+
+namespace {
+constexpr int kCheckpointsKept = 3;  // the store keeps the newest 3 checkpoints
+}  // namespace
 
 LearnerService::LearnerService(transport::Participant& participant, LearnerOptions options)
     : id_(options.service_id.empty() ? MakeServiceId("learner") : options.service_id),
@@ -64,6 +69,7 @@ void LearnerService::OnExperience(msg::Experience&& e) {
   std::vector<msg::Transition> on_policy;
   {
     std::lock_guard<std::mutex> lock(seen_mutex_);
+    const auto wfnn = Wfnn();
     for (const auto& t : e.transitions()) {
       if (!seen_transitions_.emplace(t.episode_id(), t.attempt(), t.step()).second) {
         ++duplicate_transitions_;
@@ -73,15 +79,15 @@ void LearnerService::OnExperience(msg::Experience&& e) {
         on_policy.push_back(t);
         continue;
       }
-      if (wfnn_ && static_cast<int>(t.observation().size()) == wfnn_->ObservationSize() &&
-          static_cast<int>(t.action().size()) == wfnn_->ActionSize() &&
+      if (wfnn && static_cast<int>(t.observation().size()) == wfnn->ObservationSize() &&
+          static_cast<int>(t.action().size()) == wfnn->ActionSize() &&
           t.next_observation().size() == t.observation().size()) {
         const auto vec = [](const std::vector<float>& v) {
           Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
           for (size_t i = 0; i < v.size(); ++i) out(static_cast<Eigen::Index>(i)) = v[i];
           return out;
         };
-        if (wfnn_->Add(vec(t.observation()), vec(t.action()), t.reward(),
+        if (wfnn->Add(vec(t.observation()), vec(t.action()), t.reward(),
                        vec(t.next_observation()), t.terminated())) {
           ++added;
         }
@@ -109,6 +115,7 @@ void LearnerService::TrainLoop() {
   constexpr int kChunk = 64;  // updates between checks of the stop flag and the debt
   while (!StopRequested()) {
     int n = 0;
+    std::shared_ptr<learn::WfnnLearner> wfnn;
     {
       std::unique_lock<std::mutex> lock(train_mutex_);
       train_cv_.wait_for(lock, std::chrono::milliseconds(100), [this] {
@@ -121,11 +128,12 @@ void LearnerService::TrainLoop() {
         continue;
       }
       n = static_cast<int>(std::min<double>(kChunk, updates_owed_));
+      wfnn = wfnn_;
     }
-    const auto stats = wfnn_->TrainSteps(n);
+    const auto stats = wfnn->TrainSteps(n);
     updates_ += static_cast<uint64_t>(stats.updates);
     std::lock_guard<std::mutex> lock(train_mutex_);
-    updates_owed_ -= n;
+    updates_owed_ = std::max(0.0, updates_owed_ - n);  // a restore may have cleared the debt
     train_cv_.notify_all();
   }
 }
@@ -213,7 +221,26 @@ void LearnerService::PpoWatchdog() {
   }
 }
 
+namespace {
+// The store of a request: the directory of `path` (`<run>/checkpoints/latest` -> checkpoints/).
+core::CheckpointStore StoreOf(const msg::CheckpointRequest& request) {
+  const std::filesystem::path path(request.path());
+  return core::CheckpointStore(path.has_parent_path() ? path.parent_path().string() : ".",
+                               kCheckpointsKept, "learner");
+}
+
+std::vector<core::CheckpointPart> Parts(std::string learner, const std::string& ledger) {
+  return {{"learner", std::move(learner)}, {"ledger", ledger.empty() ? "{}" : ledger}};
+}
+}  // namespace
+
+std::shared_ptr<learn::WfnnLearner> LearnerService::Wfnn() const {
+  std::lock_guard<std::mutex> lock(wfnn_mutex_);
+  return wfnn_;
+}
+
 msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointRequest& request) {
+  if (request.restore()) return RestoreCheckpoint(request);
   msg::CheckpointReply reply;
   try {
     if (request.behaviour() == "ppo" && ppo_) {
@@ -226,25 +253,41 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
+      const core::Stopwatch watch;
       std::lock_guard<std::mutex> lock(mutex_);
       std::ostringstream bytes;
       ppo_->Learner().Serialize(bytes);
-      const std::filesystem::path path(request.path());
-      if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-      core::WriteFileAtomic(request.path(), bytes.str());
+      auto store = StoreOf(request);
+      const std::string sha = core::Sha256Hex(bytes.str());
+      const uint64_t seq = store.Save(Parts(bytes.str(), request.ledger()));
       reply.status(0);
-      reply.path(request.path());
+      reply.path(store.PartPath(seq, "learner"));
+      reply.seq(seq);
+      reply.sha256(sha);
       reply.updates(static_cast<uint64_t>(ppo_->Learner().Iterations()));
       reply.transitions(static_cast<uint64_t>(ppo_->Counters().paired));
       reply.version(ppo_->Learner().Version());
-      core::Logger("learner")->info("checkpoint {} written: {} ppo iterations", request.path(),
+      reply.seconds(watch.Seconds());
+      core::Logger("learner")->info("checkpoint {} written: {} ppo iterations", reply.path(),
                                     ppo_->Learner().Iterations());
       return reply;
     }
-    if (request.behaviour() != "wfnn" || !wfnn_) {
+    const auto wfnn = Wfnn();
+    if (request.behaviour() != "wfnn" || !wfnn) {
       throw core::UsageError("learner " + id_ + " has no learning behaviour '" +
                              request.behaviour() + "'; it hosts: " +
-                             std::string(wfnn_ ? "wfnn" : "") + (ppo_ ? " ppo" : ""));
+                             std::string(wfnn ? "wfnn" : "") + (ppo_ ? " ppo" : ""));
+    }
+    // Every transition the coordinator published before asking must be in the buffer.
+    const double receipt_until = core::MonotonicSeconds() + 60.0;
+    while (transitions_.load() < request.expect_transitions() && !StopRequested() &&
+           core::MonotonicSeconds() < receipt_until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (transitions_.load() < request.expect_transitions()) {
+      throw std::runtime_error("only " + std::to_string(transitions_.load()) + " of the " +
+                               std::to_string(request.expect_transitions()) +
+                               " transitions published arrived within 60 s");
     }
     // Pay the replay debt first, so the checkpoint reflects every transition received.
     {
@@ -254,17 +297,81 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
                static_cast<int>(wfnn_->ReplaySize()) < learning_.min_replay;
       });
     }
-    wfnn_->Publish();
-    const std::filesystem::path path(request.path());
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-    core::WriteFileAtomic(request.path(), wfnn_->Serialize());
+    const core::Stopwatch watch;
+    wfnn->Publish();
+    const std::string bytes = wfnn->Serialize();
+    auto store = StoreOf(request);
+    const uint64_t seq = store.Save(Parts(bytes, request.ledger()));
     reply.status(0);
-    reply.path(request.path());
-    reply.updates(wfnn_->UpdateCount());
-    reply.transitions(wfnn_->ReplaySize());
-    reply.version(wfnn_->Version());
-    core::Logger("learner")->info("checkpoint {} written: {} updates, {} transitions",
-                                  request.path(), wfnn_->UpdateCount(), wfnn_->ReplaySize());
+    reply.path(store.PartPath(seq, "learner"));
+    reply.seq(seq);
+    reply.sha256(core::Sha256Hex(bytes));
+    reply.updates(wfnn->UpdateCount());
+    reply.transitions(wfnn->ReplaySize());
+    reply.version(wfnn->Version());
+    reply.seconds(watch.Seconds());
+    core::Logger("learner")->info(
+        "checkpoint {} written: {} updates, {} transitions, {} bytes in {:.3f} s", reply.path(),
+        wfnn->UpdateCount(), wfnn->ReplaySize(), bytes.size(), reply.seconds());
+  } catch (const std::exception& e) {
+    reply.status(1);
+    reply.error(e.what());
+  }
+  return reply;
+}
+
+msg::CheckpointReply LearnerService::RestoreCheckpoint(const msg::CheckpointRequest& request) {
+  msg::CheckpointReply reply;
+  try {
+    if (request.behaviour() != "wfnn" || !Wfnn()) {
+      throw core::UsageError("learner " + id_ + " cannot restore behaviour '" +
+                             request.behaviour() + "': resuming supports wfnn" +
+                             std::string(Wfnn() ? "" : ", which it does not host"));
+    }
+    const core::Stopwatch watch;
+    const auto store = StoreOf(request);
+    const auto loaded = store.LoadNewestValid();
+    if (!loaded) {
+      std::string why;
+      for (const auto& w : store.Warnings()) why += "; " + w;
+      throw std::runtime_error("no valid checkpoint in " + store.Directory() + why);
+    }
+    if (request.seq() != 0 && loaded->seq != request.seq()) {
+      throw std::runtime_error("the newest valid checkpoint in " + store.Directory() + " is " +
+                               std::to_string(loaded->seq) + ", not " +
+                               std::to_string(request.seq()) + " as the coordinator read it");
+    }
+    const std::string& bytes = loaded->parts.at("learner");
+    std::shared_ptr<learn::WfnnLearner> restored;
+    try {
+      restored = learn::WfnnLearner::Deserialize(bytes);
+      restored->CheckCompatible(learning_.wfnn.state_size, learning_.wfnn.action_size);
+    } catch (const std::invalid_argument& e) {
+      throw core::UsageError("checkpoint " + store.PartPath(loaded->seq, "learner") + ": " +
+                             e.what());
+    }
+    // Before it acts or learns: what was restored, byte for byte.
+    const std::string again = restored->Serialize();
+    {
+      std::scoped_lock lock(mutex_, seen_mutex_, train_mutex_);
+      std::lock_guard<std::mutex> ptr_lock(wfnn_mutex_);
+      wfnn_ = restored;
+      updates_owed_ = 0.0;
+      updates_ = restored->UpdateCount();
+    }
+    reply.status(0);
+    reply.path(store.PartPath(loaded->seq, "learner"));
+    reply.seq(loaded->seq);
+    reply.sha256(core::Sha256Hex(again));
+    reply.identical(again == bytes);
+    reply.updates(restored->UpdateCount());
+    reply.transitions(restored->ReplaySize());
+    reply.version(restored->Version());
+    reply.seconds(watch.Seconds());
+    core::Logger("learner")->info(
+        "restored checkpoint {}: {} updates, {} transitions, {} bytes in {:.3f} s{}", reply.path(),
+        restored->UpdateCount(), restored->ReplaySize(), bytes.size(), reply.seconds(),
+        reply.identical() ? "" : " (re-serialised bytes DIFFER from the loaded ones)");
   } catch (const std::exception& e) {
     reply.status(1);
     reply.error(e.what());
@@ -273,14 +380,15 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
 }
 
 Counters LearnerService::CountersNow() const {
+  const auto wfnn = Wfnn();
   return {{"actions", static_cast<double>(actions_.load())},
           {"batches", static_cast<double>(batches_.load())},
           {"transitions_received", static_cast<double>(transitions_.load())},
           {"experience_batches", static_cast<double>(experience_batches_.load())},
           {"duplicate_transitions", static_cast<double>(duplicate_transitions_.load())},
           {"replay_updates", static_cast<double>(updates_.load())},
-          {"replay_size", wfnn_ ? static_cast<double>(wfnn_->ReplaySize()) : 0.0},
-          {"policy_version", wfnn_ ? static_cast<double>(wfnn_->Version()) : 0.0},
+          {"replay_size", wfnn ? static_cast<double>(wfnn->ReplaySize()) : 0.0},
+          {"policy_version", wfnn ? static_cast<double>(wfnn->Version()) : 0.0},
           {"ppo_iterations", static_cast<double>(ppo_iterations_.load())},
           {"ppo_version", static_cast<double>(ppo_version_.load())},
           {"ppo_held_observations", static_cast<double>(ppo_held_count_.load())},

@@ -16,6 +16,9 @@ class RunDirectory {
   // Creates `path` (and parents). Throws core::UsageError if it exists and is not empty, so an
   // earlier run is never overwritten.
   explicit RunDirectory(std::string path);
+  // Resume mode: `path` must be an existing directory (core::UsageError otherwise); metrics.csv
+  // is appended to, its header kept.
+  RunDirectory(std::string path, bool resume);
 
   const std::string& Path() const { return path_; }
   std::string File(const std::string& name) const { return path_ + "/" + name; }
@@ -27,8 +30,13 @@ class RunDirectory {
   // metrics.csv: header on first call, then one row per call.
   void AppendMetrics(const std::vector<std::string>& columns, const std::vector<double>& values);
 
+  // Keeps metrics.csv's header and its first `rows` rows (rewritten atomically); rows beyond
+  // them are appended to metrics-discarded.csv, not lost. Returns how many rows moved.
+  size_t TruncateMetrics(size_t rows);
+
  private:
   std::string path_;
+  bool resume_ = false;
   std::ofstream metrics_;
 };
 

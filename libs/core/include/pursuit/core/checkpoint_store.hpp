@@ -67,6 +67,9 @@ class CheckpointStore {
 
   const std::string& Directory() const { return directory_; }
 
+  // "<dir>/ckpt-000007.learner": the file of `part` of checkpoint `seq`.
+  std::string PartPath(uint64_t seq, const std::string& part) const;
+
  private:
   std::string directory_;
   int keep_last_;

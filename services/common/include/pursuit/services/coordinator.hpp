@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "pursuit/coord/run_directory.hpp"
 #include "pursuit/services/experiment.hpp"
@@ -16,9 +18,32 @@
 
 namespace pursuit::services {
 
+// Checkpoints and resume. A learning behaviour's checkpoint is written by the learner into
+// <run>/checkpoints/ through a core::CheckpointStore (the last 3 kept): ckpt-NNNNNN.learner (its
+// serialised learner) and ckpt-NNNNNN.ledger (this coordinator's ledger, sent with the request)
+// are two parts of one checkpoint, listed with their sha256 in one MANIFEST.json, so the newest
+// valid checkpoint and its ledger always belong together; `latest` links to the newest learner
+// file. The ledger (JSON, format 1) holds what the run had committed when the checkpoint was
+// requested: run seed, behaviour, episodes done (committed and failed), their ids, returns and
+// lengths, next episode id, env steps, transitions published, metrics.csv rows, the partial
+// metrics batch, training seconds, and the resumes before. Its checkpoint's seq is the one of
+// the checkpoint that holds it.
+struct ResumePoint {
+  uint64_t seq = 0;                   // the newest valid checkpoint
+  std::string learner_path;           // its learner part
+  nlohmann::json ledger;              // its ledger
+  std::vector<std::string> rejected;  // newer checkpoints that were not valid, and why
+  double started_at = 0.0;            // core::MonotonicSeconds() when the resume began
+};
+
+// The newest valid checkpoint of <run_dir>/checkpoints and its ledger. Throws core::UsageError
+// when there is none (naming the files rejected and why) or its ledger is unreadable.
+ResumePoint LoadResumePoint(const std::string& run_dir);
+
 struct CoordinatorOptions {
   std::string service_id;
   bool progress = true;
+  std::optional<ResumePoint> resume;  // continue the run of this checkpoint
 };
 
 // Returns report.json's content (also written to the run directory). Throws std::runtime_error

@@ -21,6 +21,9 @@ struct TrainSection {
   std::string behaviour = "tpm";  // policy acting in training episodes
   int episodes = 16;
   int episodes_per_batch = 4;     // one metrics.csv row per batch
+  // A learning behaviour's checkpoint (with the coordinator's ledger) every this many committed
+  // episodes, and one at the end (also on SIGINT/SIGTERM); 0: only the one at the end.
+  int checkpoint_every = 20;
 };
 
 struct EvalSection {

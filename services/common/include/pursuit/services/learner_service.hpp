@@ -59,6 +59,12 @@ class LearnerService final : public Service {
   // own thread, never blocking action selection).
   void TrainLoop();
   msg::CheckpointReply WriteCheckpoint(const msg::CheckpointRequest& request);
+  // Loads the newest valid checkpoint of the store at request.path's directory into the hosted
+  // WFNN learner (weights, optimiser, scaling, replay buffer, RNGs); re-serialises it at once and
+  // says whether the bytes equal the loaded ones.
+  msg::CheckpointReply RestoreCheckpoint(const msg::CheckpointRequest& request);
+  // The hosted WFNN learner (null when none); a restore replaces it.
+  std::shared_ptr<learn::WfnnLearner> Wfnn() const;
   // PPO: acts on as many rows as the batch's quota allows, holds the rest in ppo_held_.
   void ActPpo(const std::vector<const msg::Observation*>& rows);
   // PPO: pairs streamed transitions with the recorded steps; after an update, answers the held
@@ -84,7 +90,10 @@ class LearnerService final : public Service {
   std::set<std::tuple<uint64_t, uint32_t, uint32_t>> seen_transitions_;
   std::mutex seen_mutex_;
   LearnerSection learning_;
-  std::shared_ptr<learn::WfnnLearner> wfnn_;  // the learning behaviour, shared by every env
+  // The learning behaviour, shared by every env. Replaced only by a restore, which holds mutex_,
+  // seen_mutex_, train_mutex_ and wfnn_mutex_; read it through Wfnn() outside those.
+  std::shared_ptr<learn::WfnnLearner> wfnn_;
+  mutable std::mutex wfnn_mutex_;
   std::mutex train_mutex_;
   std::condition_variable train_cv_;
   double updates_owed_ = 0.0;  // guarded by train_mutex_
