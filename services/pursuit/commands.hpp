@@ -13,6 +13,7 @@ namespace pursuit::cli {
 
 struct TrainArgs {
   std::string experiment;
+  std::string resume;  // run directory to continue (instead of an experiment)
   std::string out;
   std::vector<std::string> sets;
   bool attach = false;

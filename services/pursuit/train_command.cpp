@@ -3,9 +3,12 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "commands.hpp"
 #include "pursuit/coord/run_directory.hpp"
+#include "pursuit/core/clock.hpp"
+#include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/services/child_process.hpp"
 #include "pursuit/services/coordinator.hpp"
@@ -20,8 +23,11 @@ namespace pursuit::cli {
 int PrivateDomain() { return 200 + static_cast<int>(::getpid() % 33); }
 
 void AddTrainOptions(CLI::App& cmd, TrainArgs& args) {
-  cmd.add_option("experiment", args.experiment, "experiment YAML, e.g. deploy/experiments/head-tpm.yaml")
-      ->required();
+  cmd.add_option("experiment", args.experiment,
+                 "experiment YAML, e.g. deploy/experiments/head-tpm.yaml (not with --resume)");
+  cmd.add_option("--resume", args.resume,
+                 "continue the run in this run directory from its newest valid checkpoint, with "
+                 "its config.yaml and any --set (e.g. --set train.episodes=160)");
   cmd.add_option("--out", args.out, "run directory (default: runs/<experiment>-<timestamp>)");
   cmd.add_option("--set", args.sets, "override a YAML key: --set train.episodes=8 (repeatable)");
   cmd.add_flag("--attach", args.attach,
@@ -33,10 +39,45 @@ void AddTrainOptions(CLI::App& cmd, TrainArgs& args) {
 int RunTrain(TrainArgs& args) {
   return services::GuardedMain("pursuit train", [&] {
     core::SetupLogging(args.flags.log_level);
-    const services::Experiment experiment = services::LoadExperiment(args.experiment, args.sets);
+    const double started = core::MonotonicSeconds();
+    const bool resume = !args.resume.empty();
+    if (resume == !args.experiment.empty()) {
+      throw core::UsageError(resume ? "give either an experiment or --resume <run-dir>, not both"
+                                    : "give an experiment YAML, or --resume <run-dir>");
+    }
+    std::optional<services::ResumePoint> point;
+    std::string experiment_file = args.experiment;
+    if (resume) {
+      if (!args.out.empty()) {
+        throw core::UsageError("--out with --resume: a resumed run stays in its run directory");
+      }
+      if (!std::filesystem::is_directory(args.resume)) {
+        throw core::UsageError("--resume " + args.resume + ": no such run directory");
+      }
+      experiment_file = args.resume + "/config.yaml";
+      if (!std::filesystem::is_regular_file(experiment_file)) {
+        throw core::UsageError("--resume " + args.resume +
+                               ": no config.yaml in it (not a run directory of pursuit train)");
+      }
+    }
+    const services::Experiment experiment = services::LoadExperiment(experiment_file, args.sets);
+    if (resume) {
+      if (experiment.train.behaviour != "wfnn") {
+        throw core::UsageError("--resume " + args.resume + ": the run trains " +
+                               experiment.train.behaviour + "; resuming supports wfnn runs");
+      }
+      point = services::LoadResumePoint(args.resume);
+      point->started_at = started;
+      core::Logger("pursuit")->info("resuming {} from checkpoint {} ({} of {} episodes done)",
+                                    args.resume, point->seq,
+                                    point->ledger.value("episodes_done", 0),
+                                    experiment.train.episodes);
+    }
     const int domain = args.attach || args.domain_given ? args.flags.domain : PrivateDomain();
-    const std::string out = args.out.empty() ? coord::DefaultRunPath(experiment.name) : args.out;
-    coord::RunDirectory run(out);
+    const std::string out = resume ? args.resume
+                                   : args.out.empty() ? coord::DefaultRunPath(experiment.name)
+                                                      : args.out;
+    coord::RunDirectory run(out, resume);
     run.WriteConfig(experiment.effective_yaml);
 
     std::atomic<bool> stop{false};
@@ -58,7 +99,8 @@ int RunTrain(TrainArgs& args) {
     }
     transport::Participant participant({domain, "pursuit-coordinator"});
     const nlohmann::json report = services::RunTraining(
-        participant, experiment, run, services::CoordinatorOptions{args.flags.id, true}, stop);
+        participant, experiment, run, services::CoordinatorOptions{args.flags.id, true, point},
+        stop);
     if (report.contains("eval_by_policy")) {
       std::printf("%s", services::FormatEvalTable(report["eval_by_policy"]).c_str());
     }

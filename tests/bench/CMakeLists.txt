@@ -17,3 +17,8 @@ target_link_libraries(pursuit_snake_baseline_bench PRIVATE pursuit::learn pursui
 add_executable(pursuit_checkpoint_store_bench checkpoint_store_bench.cpp)
 target_link_libraries(pursuit_checkpoint_store_bench PRIVATE pursuit::core CLI11::CLI11
   pursuit::warnings)
+
+# WFNN checkpoint with a full replay buffer (head-swing-wfnn shapes): size, write, load, restore.
+add_executable(pursuit_wfnn_checkpoint_bench wfnn_checkpoint_bench.cpp)
+target_link_libraries(pursuit_wfnn_checkpoint_bench PRIVATE pursuit::learn pursuit::core
+  CLI11::CLI11 pursuit::warnings)

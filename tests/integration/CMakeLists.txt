@@ -3,7 +3,8 @@ pursuit_add_gtest(pursuit_in_process_tests LABEL integration
   SOURCES in_process_pipeline_test.cpp
   LIBS pursuit::services)
 
-set(cli_tests cli_train_test cli_bad_input_test services_test transport_test fault_test)
+set(cli_tests cli_train_test cli_bad_input_test services_test transport_test fault_test
+  resume_test)
 foreach(t IN LISTS cli_tests)
   pursuit_add_gtest(pursuit_${t} LABEL integration TIMEOUT 300
     SOURCES ${t}.cpp

@@ -47,6 +47,16 @@ void Apply(Purpose purpose, Qos& qos) {
 dds::DataWriterQos WriterQos(Purpose purpose) {
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
   Apply(purpose, qos);
+  if (purpose == Purpose::kExperience) {
+    // Keep-all samples stay in the writer until every reader acknowledged them, and readers
+    // acknowledge after a heartbeat (Fast DDS default: every 3 s). Streaming PPO experience
+    // publishes hundreds of small samples per second, which filled the history between two
+    // heartbeats and made write() time out after 100 ms: transitions were lost. Heartbeats every
+    // 50 ms free the history promptly, and a full history blocks the writer up to 2 s (the
+    // caller retries, see Writer::WriteReliably), so experience is back-pressured, never dropped.
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50000000);
+    qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(2, 0);
+  }
   return qos;
 }
 

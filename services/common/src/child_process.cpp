@@ -37,7 +37,15 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
   env.reserve(env_strings.size() + 1);
   for (auto& e : env_strings) env.push_back(e.data());
   env.push_back(nullptr);
-  const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), env.data());
+  // Its own process group: a Ctrl-C in the terminal reaches only the parent, which can still
+  // talk to its services (e.g. `pursuit train` writes a last checkpoint) before stopping them.
+  // The child still ends with the parent (PR_SET_PDEATHSIG, see main_support).
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  const int rc = posix_spawn(&pid_, args[0], &actions, &attr, args.data(), env.data());
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
     throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));

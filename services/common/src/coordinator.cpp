@@ -1,7 +1,10 @@
 #include "pursuit/services/coordinator.hpp"
 
 #include <chrono>
+#include <cstdlib>
+#include <ctime>
 #include <deque>
+#include <fstream>
 #include <filesystem>
 #include <set>
 #include <map>
@@ -63,6 +66,26 @@ nlohmann::json CheckpointJson(const msg::CheckpointReply& reply) {
 }
 
 constexpr int kLedgerFormat = 1;
+
+// metrics.csv's rows (the header skipped), for the report's plots of a resumed run.
+std::vector<std::vector<double>> ReadMetricsRows(const std::string& path) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(path);
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header || line.empty()) {
+      header = false;
+      continue;
+    }
+    std::vector<double> row;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
 
 }  // namespace
 
@@ -189,13 +212,40 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   // Enough episodes for the budget: every snake episode lasts more than 100 steps.
   const int episode_count =
       streaming ? static_cast<int>(step_budget / 32 + 64) : experiment.train.episodes;
-  std::vector<coord::EpisodeSpec> specs;
-  for (int i = 0; i < episode_count; ++i) {
-    const auto episode = static_cast<uint64_t>(i);
-    specs.push_back({episode, core::EpisodeSeed(experiment.seed, episode),
-                     experiment.train.scenario,
-                     ScenarioOverrides(experiment, experiment.train.scenario),
-                     experiment.train.behaviour});
+  const bool learning = IsLearningBehaviour(experiment.train.behaviour);
+  std::unique_ptr<CheckpointRequester> checkpointer;
+  if (learning) {
+    checkpointer = std::make_unique<CheckpointRequester>(participant, "pursuit/learner/checkpoint",
+                                                         id + "-checkpoint");
+  }
+  const std::string checkpoint_link = run.File("checkpoints/latest");
+  nlohmann::json resumed;  // this session's resume, when it is one
+  if (options.resume) {
+    if (!learning || streaming) {
+      throw core::UsageError("--resume: the run trains " + experiment.train.behaviour +
+                             "; resuming supports wfnn runs");
+    }
+    msg::CheckpointRequest request;
+    request.behaviour(experiment.train.behaviour);
+    request.path(checkpoint_link);
+    request.restore(true);
+    request.seq(options.resume->seq);
+    const msg::CheckpointReply reply = CallLearner(*checkpointer, request, 15.0);
+    resumed = {{"from_checkpoint_seq", reply.seq()},
+               {"checkpoint", reply.path()},
+               {"restored_sha256", reply.sha256()},
+               {"identical", reply.identical()},
+               {"restored_transitions", reply.transitions()},
+               {"restored_updates", reply.updates()},
+               {"restore_s", reply.seconds()},
+               {"resume_s", core::MonotonicSeconds() - options.resume->started_at},
+               {"rejected", options.resume->rejected}};
+    if (!reply.identical()) {
+      log->error("the restored learner re-serialises to other bytes than checkpoint {}",
+                 reply.path());
+    }
+    log->info("resumed from checkpoint {} ({} transitions, {} updates) in {:.2f} s", reply.seq(),
+              reply.transitions(), reply.updates(), resumed["resume_s"].get<double>());
   }
 
   EpisodeRunner runner(participant, peers,
@@ -212,7 +262,102 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   int iteration = 0;
   std::vector<std::vector<double>> curve;  // one row per metrics.csv row
   std::map<uint64_t, double> returns;      // committed episode id -> total reward
+  std::map<uint64_t, uint64_t> lengths;    // committed episode id -> transitions
+  std::vector<uint64_t> failed_ids;
   std::deque<std::pair<double, double>> last_100;  // (return, length) of the newest episodes
+  // What the sessions before this one (of a resumed run) recorded.
+  uint64_t published_before = 0;
+  uint64_t committed_before = 0;
+  uint64_t env_steps_before = 0;
+  double train_s_before = 0.0;
+  nlohmann::json resumes = nlohmann::json::array();
+  if (options.resume) {
+    const nlohmann::json& l = options.resume->ledger;
+    if (l.at("seed").get<uint64_t>() != experiment.seed) {
+      throw core::UsageError("--resume: the run's seed is " + l.at("seed").dump() +
+                             "; its episodes' seeds depend on it, so it cannot change (seed=" +
+                             std::to_string(experiment.seed) + ")");
+    }
+    for (const auto& e : l.at("episodes")) {
+      const auto episode = e.at(0).get<uint64_t>();
+      returns[episode] = e.at(1).get<double>();
+      lengths[episode] = e.at(2).get<uint64_t>();
+      reward_sum += returns[episode];
+      last_100.emplace_back(returns[episode], static_cast<double>(lengths[episode]));
+      if (last_100.size() > 100) last_100.pop_front();
+    }
+    for (const auto& f : l.at("failed")) failed_ids.push_back(f.get<uint64_t>());
+    episodes_done = l.at("episodes_done").get<uint64_t>();
+    env_steps = env_steps_before = l.at("env_steps").get<uint64_t>();
+    published_before = l.at("transitions_published").get<uint64_t>();
+    committed_before = returns.size();
+    iteration = l.at("metrics_rows").get<int>();
+    batch_reward = l.at("batch_reward").get<double>();
+    batch_episodes = l.at("batch_episodes").get<int>();
+    train_s_before = l.at("train_s").get<double>();
+    resumes = l.value("resumed", nlohmann::json::array());
+    resumes.push_back(resumed);  // later checkpoints' ledgers carry it
+    const size_t moved = run.TruncateMetrics(static_cast<size_t>(iteration));
+    if (moved > 0) {
+      log->warn("metrics.csv: {} row(s) written after checkpoint {} moved to metrics-discarded.csv "
+                "(their episodes run again)", moved, options.resume->seq);
+    }
+    curve = ReadMetricsRows(run.File("metrics.csv"));
+  }
+  std::set<uint64_t> done_ids;
+  for (const auto& [episode, r] : returns) done_ids.insert(episode);
+  for (const auto f : failed_ids) done_ids.insert(f);
+  std::vector<coord::EpisodeSpec> specs;
+  for (int i = 0; i < episode_count; ++i) {
+    const auto episode = static_cast<uint64_t>(i);
+    if (done_ids.count(episode) != 0) continue;  // committed before the resume
+    specs.push_back({episode, core::EpisodeSeed(experiment.seed, episode),
+                     experiment.train.scenario,
+                     ScenarioOverrides(experiment, experiment.train.scenario),
+                     experiment.train.behaviour});
+  }
+  // The coordinator's ledger, saved with every checkpoint (see coordinator.hpp).
+  const auto make_ledger = [&] {
+    nlohmann::json episodes = nlohmann::json::array();
+    uint64_t next_id = 0;
+    for (const auto& [episode, r] : returns) {
+      episodes.push_back({episode, r, lengths[episode]});
+      next_id = std::max(next_id, episode + 1);
+    }
+    for (const auto f : failed_ids) next_id = std::max(next_id, f + 1);
+    return nlohmann::json{{"format", kLedgerFormat},
+                          {"experiment", experiment.name},
+                          {"seed", experiment.seed},
+                          {"behaviour", experiment.train.behaviour},
+                          {"episodes_planned", episode_count},
+                          {"episodes_done", episodes_done},
+                          {"episodes_committed", returns.size()},
+                          {"next_episode_id", next_id},
+                          {"episodes", episodes},
+                          {"failed", failed_ids},
+                          {"env_steps", env_steps},
+                          {"transitions_published", published_before + published.load()},
+                          {"metrics_rows", iteration},
+                          {"batch_reward", batch_reward},
+                          {"batch_episodes", batch_episodes},
+                          {"train_s", train_s_before + wall.Seconds()},
+                          {"resumed", resumes},
+                          {"wall_time_unix", static_cast<double>(std::time(nullptr))}};
+  };
+  nlohmann::json checkpoints_written = nlohmann::json::array();
+  int checkpoint_failures = 0;
+  const auto write_checkpoint = [&](double wait_for_service_s) {
+    msg::CheckpointRequest request;
+    request.behaviour(experiment.train.behaviour);
+    request.path(checkpoint_link);
+    request.ledger(make_ledger().dump());
+    request.expect_transitions(published.load());
+    const msg::CheckpointReply reply = CallLearner(*checkpointer, request, wait_for_service_s);
+    checkpoints_written.push_back({{"seq", reply.seq()},
+                                   {"episodes_done", episodes_done},
+                                   {"write_s", reply.seconds()}});
+    return reply;
+  };
   std::vector<std::string> columns{"iteration", "episodes", "env_steps", "mean_reward",
                                    "steps_per_s", "wall_s"};
   if (streaming) {
@@ -228,7 +373,15 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       batch.batch_id(batch_id++);
       const size_t end = std::min(transitions.size(), start + kTransitionsPerExperience);
       for (size_t i = start; i < end; ++i) batch.transitions().push_back(ToMsg(transitions[i]));
-      experience.Write(batch);
+      // Never drop experience: a full writer history (a slow learner) blocks the run instead.
+      if (!experience.WriteReliably(batch, [&] {
+            log->warn("experience writer is full (learner slow or gone); retrying");
+            return !stop && experience.MatchedReaders() > 0;
+          })) {
+        log->error("experience batch {} of {} transitions not delivered: no learner", batch_id,
+                   end - start);
+        continue;
+      }
       published += end - start;
     }
   };
@@ -297,15 +450,21 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
           if (last_100.size() > 100) last_100.pop_front();
         }
         if (streaming) return;  // rows and progress follow the PPO batches
+        if (ep.failed) {
+          failed_ids.push_back(ep.key.episode_id);
+        } else {
+          lengths[ep.key.episode_id] = ep.transitions.size();
+        }
         ++batch_episodes;
         const double elapsed = wall.Seconds();
         if (batch_episodes == experiment.train.episodes_per_batch ||
-            episodes_done == specs.size()) {
+            episodes_done == static_cast<uint64_t>(episode_count)) {
           const double mean = batch_reward / batch_episodes;
-          const std::vector<double> row{static_cast<double>(iteration),
-                                        static_cast<double>(episodes_done),
-                                        static_cast<double>(env_steps), mean,
-                                        static_cast<double>(env_steps) / elapsed, elapsed};
+          const std::vector<double> row{
+              static_cast<double>(iteration), static_cast<double>(episodes_done),
+              static_cast<double>(env_steps), mean,
+              static_cast<double>(env_steps - env_steps_before) / elapsed,
+              train_s_before + elapsed};
           run.AppendMetrics(columns, row);
           curve.push_back(row);
           ++iteration;
@@ -313,6 +472,17 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
           batch_episodes = 0;
         }
         progress(static_cast<long>(episodes_done));
+        const int every = experiment.train.checkpoint_every;
+        if (checkpointer && every > 0 && episodes_done % static_cast<uint64_t>(every) == 0 &&
+            episodes_done < static_cast<uint64_t>(episode_count) && !stop) {
+          try {
+            write_checkpoint(15.0);
+          } catch (const std::exception& e) {  // the run goes on; the next one may succeed
+            ++checkpoint_failures;
+            log->warn("periodic checkpoint after {} episodes not written: {}", episodes_done,
+                      e.what());
+          }
+        }
       },
       stop, hooks);
   const double train_s = wall.Seconds();
@@ -340,27 +510,56 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     report["ppo_iterations"] = SumOverLearners(peers, "ppo_iterations");
   }
   report["episodes"] = episodes_done;
-  report["train_s"] = train_s;
+  report["train_s"] = train_s_before + train_s;
   // In episode-id order: the same run seed gives the same list however many simulators ran it.
   report["episode_returns"] = nlohmann::json::array();
   for (const auto& [episode, total] : returns) report["episode_returns"].push_back(total);
   const auto& counters = runner.Counters();
-  report["transitions"] = {{"published", published.load()},
-                           {"received_by_learners", SumOverLearners(peers, "transitions_received")},
-                           {"duplicates_at_learners",
-                            SumOverLearners(peers, "duplicate_transitions")},
-                           {"learners", learners},
-                           {"committed_episodes", counters.committed},
-                           {"failed_episodes", counters.failed},
-                           {"retried_attempts", counters.retried},
-                           {"duplicates_dropped", counters.duplicates}};
+  // Whole-run counts: a resumed run adds what the sessions before it committed (a learner that
+  // wrote their checkpoint had received every transition they published).
+  report["transitions"] = {
+      {"published", published_before + published.load()},
+      {"received_by_learners",
+       static_cast<double>(published_before * learners) +
+           SumOverLearners(peers, "transitions_received")},
+      {"duplicates_at_learners", SumOverLearners(peers, "duplicate_transitions")},
+      {"learners", learners},
+      {"committed_episodes", committed_before + counters.committed},
+      {"failed_episodes", failed_ids.size()},
+      {"retried_attempts", counters.retried},
+      {"duplicates_dropped", counters.duplicates}};
+  if (!streaming) {
+    uint64_t sum = 0;
+    for (const auto& [episode, n] : lengths) sum += n;
+    report["transitions"]["sum_of_episode_lengths"] = sum;
+  }
 
   std::string checkpoint;
-  if (IsLearningBehaviour(experiment.train.behaviour) && !stop) {
-    checkpoint = run.File("checkpoints/latest");
-    report["checkpoint"] =
-        RequestCheckpoint(participant, id + "-checkpoint", experiment.train.behaviour, checkpoint);
-    report["train_s"] = wall.Seconds();  // training ends when the replay debt is paid
+  // The checkpoint at the end; after SIGINT/SIGTERM too (for WFNN), if the learner answers, so
+  // that nothing committed is lost.
+  if (learning && (!stop || !streaming)) {
+    try {
+      const msg::CheckpointReply reply = write_checkpoint(stop ? 3.0 : 15.0);
+      checkpoint = reply.path();
+      report["checkpoint"] = CheckpointJson(reply);
+    } catch (const std::exception& e) {
+      if (!stop) throw;
+      log->error("no checkpoint written at the stop: {}", e.what());
+      report["checkpoint_error"] = e.what();
+    }
+    report["train_s"] = train_s_before + wall.Seconds();  // training ends when the debt is paid
+  }
+  if (learning) {
+    report["checkpoints"] = {{"every_episodes", experiment.train.checkpoint_every},
+                             {"written", checkpoints_written},
+                             {"failed", checkpoint_failures},
+                             {"directory", run.File("checkpoints")}};
+  }
+  if (options.resume) {
+    resumed["episodes_before"] = episodes_done - counters.committed - counters.failed;
+    resumed["episodes_this_session"] = counters.committed + counters.failed;
+    report["resumed"] = resumed;
+    report["resumes"] = resumes;  // every resume of the run, this one last
   }
 
   nlohmann::json eval = nlohmann::json::object();

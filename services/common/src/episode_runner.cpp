@@ -19,12 +19,16 @@ EpisodeRunner::EpisodeRunner(transport::Participant& participant, const PeerDire
       commands_(participant, topics::kEpisodeCommand, Purpose::kControl),
       observations_(participant, topics::kObservation, Purpose::kControl,
                     [this](msg::Observation&& m) {
-                      if (m.actor() == options_.actor) events_.Push(std::move(m));
+                      if (running_ && m.actor() == options_.actor) events_.Push(std::move(m));
                     }),
       actions_(participant, topics::kAction, Purpose::kControl,
-               [this](msg::Action&& m) { events_.Push(std::move(m)); }),
+               [this](msg::Action&& m) {
+                 if (running_) events_.Push(std::move(m));
+               }),
       rewards_(participant, topics::kReward, Purpose::kControl,
-               [this](msg::Reward&& m) { events_.Push(std::move(m)); }) {}
+               [this](msg::Reward&& m) {
+                 if (running_) events_.Push(std::move(m));
+               }) {}
 
 void EpisodeRunner::RefreshSimulators(coord::EpisodeScheduler& scheduler) {
   std::set<std::string> live;
@@ -68,6 +72,14 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
                         const OnEpisode& on_episode, const std::atomic<bool>& stop,
                         const RunHooks& hooks) {
   auto log = core::Logger("runner");
+  // Samples are queued only while a run is on: an idle evaluator must not keep every sample of
+  // the training episodes on the domain (it did: 1.3 GB after 10 minutes of PPO).
+  events_.Drain();
+  running_ = true;
+  struct NotRunning {
+    std::atomic<bool>& flag;
+    ~NotRunning() { flag = false; }
+  } not_running{running_};
   coord::EpisodeScheduler scheduler(options_.lease_s);
   coord::TransitionAssembler assembler;
   assembler.SetStreaming(static_cast<bool>(hooks.on_transitions));

@@ -30,6 +30,15 @@ class Writer {
 
   // Returns false when the sample could not be queued (e.g. resource limits reached).
   bool Write(const Sample& sample) { return writer_->write(const_cast<Sample*>(&sample)); }
+  // For keep-all streams that must not lose a sample: retries while the history is full (each
+  // try blocks up to the QoS's max_blocking_time) until written or `keep_trying()` says stop.
+  template <typename KeepTrying>
+  bool WriteReliably(const Sample& sample, KeepTrying&& keep_trying) {
+    while (!Write(sample)) {
+      if (!keep_trying()) return false;
+    }
+    return true;
+  }
 
   int MatchedReaders() const { return listener_.matched.load(); }
 

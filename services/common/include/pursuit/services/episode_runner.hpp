@@ -72,6 +72,7 @@ class EpisodeRunner {
   std::set<std::string> known_simulators_;
   std::vector<coord::EpisodeKey> lost_attempts_;
   core::BlockingQueue<Event> events_;
+  std::atomic<bool> running_{false};
   transport::Writer<msg::EpisodeCommandPubSubType> commands_;
   transport::Reader<msg::ObservationPubSubType> observations_;
   transport::Reader<msg::ActionPubSubType> actions_;
