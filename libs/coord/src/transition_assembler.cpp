@@ -25,6 +25,8 @@ void TransitionAssembler::AddObservation(const EpisodeKey& key, uint32_t step,
     ++duplicates_;
     return;
   }
+  if (step > 0) Stream(key, *p, step - 1);  // observation t is transition t-1's next one
+  Stream(key, *p, step);
   CheckComplete(key);
 }
 
@@ -35,6 +37,7 @@ void TransitionAssembler::AddAction(const EpisodeKey& key, uint32_t step, StepAc
     ++duplicates_;
     return;
   }
+  Stream(key, *p, step);
   CheckComplete(key);
 }
 
@@ -47,6 +50,7 @@ void TransitionAssembler::AddReward(const EpisodeKey& key, uint32_t step, StepRe
     return;
   }
   if (last) p->length = step + 1;
+  Stream(key, *p, step);
   CheckComplete(key);
 }
 
@@ -67,18 +71,17 @@ Transition TransitionAssembler::MakeTransition(const EpisodeKey& key, const Part
   return tr;
 }
 
-void TransitionAssembler::Stream(const EpisodeKey& key, Partial& p) {
-  for (;;) {
-    const uint32_t t = p.streamed;
-    auto reward = p.rewards.find(t);
-    if (reward == p.rewards.end() || reward->second.status != 0 ||
-        p.actions.count(t) == 0 || p.observations.count(t) == 0 ||
-        p.observations.count(t + 1) == 0) {
-      return;
-    }
-    streamed_.push_back(MakeTransition(key, p, t));
-    ++p.streamed;
+void TransitionAssembler::Stream(const EpisodeKey& key, Partial& p, uint32_t t) {
+  // Any step whose four samples are in, not only the next one in order: a sample that comes
+  // late (repaired by DDS) must not hold back the steps after it.
+  auto reward = p.rewards.find(t);
+  if (!streaming_ || reward == p.rewards.end() || reward->second.status != 0 ||
+      p.streamed_steps.count(t) != 0 || p.actions.count(t) == 0 ||
+      p.observations.count(t) == 0 || p.observations.count(t + 1) == 0) {
+    return;
   }
+  streamed_.push_back(MakeTransition(key, p, t));
+  p.streamed_steps.insert(t);
 }
 
 std::vector<Transition> TransitionAssembler::TakeStreamed() {
@@ -90,7 +93,6 @@ std::vector<Transition> TransitionAssembler::TakeStreamed() {
 void TransitionAssembler::CheckComplete(const EpisodeKey& key) {
   auto it = open_.find(key);
   Partial& p = it->second;
-  if (streaming_) Stream(key, p);
   if (!p.length) return;
   const uint32_t n = *p.length;
   const StepReward& last = p.rewards.at(n - 1);

@@ -17,7 +17,9 @@ void Apply(Purpose purpose, Qos& qos) {
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   switch (purpose) {
     case Purpose::kControl:
-      qos.history().depth = 8;
+      // Lock-step envs have one sample per topic in flight; the depth covers repairs of samples
+      // lost under load (a reader asks for them after the next heartbeat, see WriterQos).
+      qos.history().depth = 32;
       break;
     case Purpose::kExperience:
       qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
@@ -47,6 +49,11 @@ void Apply(Purpose purpose, Qos& qos) {
 dds::DataWriterQos WriterQos(Purpose purpose) {
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
   Apply(purpose, qos);
+  if (purpose == Purpose::kControl) {
+    // Fast DDS repairs a lost reliable sample only after the writer's next heartbeat (default
+    // every 3 s): under load a dropped Observation stalled its episode until the lease expired.
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50000000);
+  }
   if (purpose == Purpose::kExperience) {
     // Keep-all samples stay in the writer until every reader acknowledged them, and readers
     // acknowledge after a heartbeat (Fast DDS default: every 3 s). Streaming PPO experience

@@ -121,7 +121,8 @@ void SimulatorService::OnAction(const msg::Action& action) {
   for (auto& s : slots_) {
     if (s.active && s.env_id == action.env_id()) slot = &s;
   }
-  if (slot == nullptr || slot->episode_id != action.episode_id() ||
+  if (slot == nullptr) return;  // another simulator's env
+  if (slot->episode_id != action.episode_id() ||
       slot->attempt != action.attempt() ||
       static_cast<int>(action.step()) != slot->env->Reading().step) {
     ++stale_actions_;

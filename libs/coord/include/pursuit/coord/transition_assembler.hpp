@@ -8,13 +8,14 @@
 //
 // Streaming (for on-policy learners, whose next batch waits for the steps of open episodes):
 // with SetStreaming(true) each transition is also handed out by TakeStreamed() as soon as its
-// observation, action, reward and next observation are present, in step order per attempt. A
+// observation, action, reward and next observation are present, once, in no particular order. A
 // streamed transition of an attempt that is later abandoned or fails has been handed out all
 // the same; the completed episode still lists every transition.
 
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -100,11 +101,11 @@ class TransitionAssembler {
     std::map<uint32_t, StepAction> actions;
     std::map<uint32_t, StepReward> rewards;
     std::optional<uint32_t> length;  // number of actions, known once the last reward arrived
-    uint32_t streamed = 0;           // steps handed out by TakeStreamed()
+    std::set<uint32_t> streamed_steps;  // steps handed out by TakeStreamed()
   };
   Partial* Find(const EpisodeKey& key);
   void CheckComplete(const EpisodeKey& key);
-  void Stream(const EpisodeKey& key, Partial& p);
+  void Stream(const EpisodeKey& key, Partial& p, uint32_t step);
   static Transition MakeTransition(const EpisodeKey& key, const Partial& p, uint32_t t);
 
   std::map<EpisodeKey, Partial> open_;
