@@ -3,6 +3,7 @@ add_library(pursuit_eval
   src/lag.cpp
   src/summary.cpp
   src/plot.cpp
+  src/plot_text.cpp
   src/probe.cpp
   src/snake_metrics.cpp
   src/snake_view.cpp)

@@ -5,6 +5,8 @@
 
 #include "pursuit/eval/plot.hpp"
 
+#include "plot_text.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -18,7 +20,10 @@
 namespace pursuit::eval {
 namespace {
 
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+using plot_text::kFont;
+using plot_text::PutCentred;
+using plot_text::PutVertical;
+using plot_text::TickLabel;
 constexpr double kTitleScale = 0.6;
 constexpr double kLabelScale = 0.5;
 constexpr double kTickScale = 0.4;
@@ -49,13 +54,7 @@ struct Axis {
   double step = 0.2;
 };
 
-double NiceStep(double span) {
-  const double raw = span / kTargetTicks;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double norm = raw / mag;
-  const double nice = norm < 1.5 ? 1.0 : norm < 3.0 ? 2.0 : norm < 7.0 ? 5.0 : 10.0;
-  return nice * mag;
-}
+double NiceStep(double span) { return plot_text::NiceStep(span, kTargetTicks); }
 
 // Widens an empty or degenerate range, then snaps it outwards to whole ticks.
 Axis MakeAxis(Range r) {
@@ -74,39 +73,6 @@ Axis MakeAxis(Range r) {
   a.hi = std::ceil(r.hi / a.step - 1e-9) * a.step;
   if (a.hi <= a.lo) a.hi = a.lo + a.step;
   return a;
-}
-
-std::string TickLabel(double v, double step) {
-  const int decimals = std::clamp(static_cast<int>(-std::floor(std::log10(step) + 1e-9)), 0, 9);
-  if (std::abs(v) < step * 1e-6) v = 0.0;  // no "-0.0"
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
-
-void PutCentred(cv::Mat& img, const std::string& text, cv::Point centre_baseline, double scale) {
-  int baseline = 0;
-  const cv::Size size = cv::getTextSize(text, kFont, scale, 1, &baseline);
-  cv::putText(img, text, {centre_baseline.x - size.width / 2, centre_baseline.y}, kFont, scale,
-              kBlack, 1, cv::LINE_AA);
-}
-
-// Text rotated 90 degrees counter-clockwise, centred on `centre`.
-void PutVertical(cv::Mat& img, const std::string& text, cv::Point centre, double scale) {
-  if (text.empty()) return;
-  int baseline = 0;
-  const cv::Size size = cv::getTextSize(text, kFont, scale, 1, &baseline);
-  cv::Mat strip(size.height + baseline + 4, size.width + 4, img.type(), kWhite);
-  cv::putText(strip, text, {2, size.height + 2}, kFont, scale, kBlack, 1, cv::LINE_AA);
-  cv::Mat rotated;
-  cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-  cv::Rect dst(centre.x - rotated.cols / 2, centre.y - rotated.rows / 2, rotated.cols,
-               rotated.rows);
-  dst &= cv::Rect(0, 0, img.cols, img.rows);
-  if (dst.area() == 0) return;
-  const cv::Rect src(dst.x - (centre.x - rotated.cols / 2), dst.y - (centre.y - rotated.rows / 2),
-                     dst.width, dst.height);
-  rotated(src).copyTo(img(dst));
 }
 
 }  // namespace
