@@ -149,6 +149,19 @@ void EvaluatorService::Run() {
   status_.PublishNow("stopping");
 }
 
+msg::EvalReport EvaluatorService::Answer(nlohmann::json summary, const msg::EvalRequest& request,
+                                         uint64_t failed_episodes, nlohmann::json first_trace) {
+  summary["scenario"] = request.scenario();
+  summary["policy"] = request.policy();
+  summary["seed"] = request.seed();
+  summary["failed_episodes"] = failed_episodes;
+  summary["trace"] = std::move(first_trace);
+  msg::EvalReport report;
+  report.status(0);
+  report.result_json(summary.dump());
+  return report;
+}
+
 msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
   auto log = core::Logger("evaluator");
   ++requests_;
@@ -198,14 +211,8 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
           if (r == 0 && e == 0) first_trace = TraceToJson(trace);
         },
         StopFlag());
-    nlohmann::json result = eval::ToJson(eval::SummariseHead(per_repeat));
-    result["scenario"] = request.scenario();
-    result["policy"] = request.policy();
-    result["seed"] = request.seed();
-    result["failed_episodes"] = failed;
-    result["trace"] = first_trace;
-    report.status(0);
-    report.result_json(result.dump());
+    report = Answer(eval::ToJson(eval::SummariseHead(per_repeat)), request, failed,
+                    std::move(first_trace));
   } catch (const std::exception& e) {
     log->error("eval request {} from {}: {}", request.request_id(), request.client_id(), e.what());
     report.status(1);

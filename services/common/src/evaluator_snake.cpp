@@ -17,7 +17,6 @@ namespace pursuit::services {
 
 msg::EvalReport EvaluatorService::HandleSnake(const msg::EvalRequest& request) {
   auto log = core::Logger("evaluator");
-  msg::EvalReport report;
   const ScenarioShape shape =
       ShapeOfScenario(request.scenario(), request.scenario_yaml(), "scenario overrides");
   {
@@ -78,15 +77,8 @@ msg::EvalReport EvaluatorService::HandleSnake(const msg::EvalRequest& request) {
         }
       },
       StopFlag());
-  nlohmann::json result = eval::ToJson(eval::SummariseSnake(per_repeat));
-  result["scenario"] = request.scenario();
-  result["policy"] = request.policy();
-  result["seed"] = request.seed();
-  result["failed_episodes"] = failed;
-  result["trace"] = first_trace;
-  report.status(0);
-  report.result_json(result.dump());
-  return report;
+  return Answer(eval::ToJson(eval::SummariseSnake(per_repeat)), request, failed,
+                std::move(first_trace));
 }
 
 }  // namespace pursuit::services

@@ -11,6 +11,8 @@
 #include <mutex>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "pursuit/core/blocking_queue.hpp"
 #include "pursuit/learn/policy.hpp"
 #include "pursuit/msg/controlPubSubTypes.h"
@@ -41,6 +43,10 @@ class EvaluatorService final : public Service {
   Counters CountersNow() const;
   // Snake scenarios (evaluator_snake.cpp); throws like Handle's body.
   msg::EvalReport HandleSnake(const msg::EvalRequest& request);
+  // The successful answer: `summary` plus the request's identity, the failed episode count and
+  // the first episode's trace. Shared by the head and snake evaluations.
+  static msg::EvalReport Answer(nlohmann::json summary, const msg::EvalRequest& request,
+                                uint64_t failed_episodes, nlohmann::json first_trace);
 
   transport::Participant& participant_;
   std::string id_;
