@@ -1,6 +1,7 @@
 # The service layer: the only code besides libs/transport that sees DDS and generated types.
 add_library(pursuit_services STATIC
   common/src/child_process.cpp
+  common/src/service_supervisor.cpp
   common/src/convert.cpp
   common/src/coordinator.cpp
   common/src/episode_runner.cpp

@@ -17,6 +17,7 @@ struct TrainArgs {
   std::string out;
   std::vector<std::string> sets;
   bool attach = false;
+  bool restart_failed = false;
   bool domain_given = false;
   services::CommonFlags flags;
 };

@@ -70,6 +70,7 @@ int RunEval(EvalArgs& args) {
     }
     std::filesystem::create_directories(std::filesystem::path(out).parent_path());
     const int domain = args.attach || args.domain_given ? args.flags.domain : PrivateDomain();
+    services::CleanStaleSharedMemoryAtStart();
     std::vector<services::ChildProcess> children;
     if (!args.attach) {
       services::LocalServices local;

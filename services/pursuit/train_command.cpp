@@ -2,7 +2,9 @@
 
 #include <atomic>
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
+#include <memory>
 #include <optional>
 
 #include "commands.hpp"
@@ -14,6 +16,7 @@
 #include "pursuit/services/coordinator.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/report.hpp"
+#include "pursuit/services/service_supervisor.hpp"
 
 namespace pursuit::cli {
 
@@ -21,6 +24,54 @@ namespace pursuit::cli {
 // below 200, so a test never meets a user's run (which corrupted a run once: its learner took
 // the test's experience).
 int PrivateDomain() { return 200 + static_cast<int>(::getpid() % 33); }
+
+namespace {
+// A run whose learner dies goes on from its newest valid checkpoint once a learner is back, as
+// `pursuit train --resume` would (episodes committed after that checkpoint run again), when
+// someone brings learners back: pursuit train itself with --restart-failed, or whoever runs the
+// attached services. Otherwise, and for runs that cannot resume, the loss ends the run with an
+// error that says how to continue it.
+nlohmann::json RunSurvivingLearnerLoss(transport::Participant& participant,
+                                       const services::Experiment& experiment,
+                                       coord::RunDirectory& run,
+                                       services::CoordinatorOptions& options,
+                                       const std::atomic<bool>& stop, bool learners_come_back) {
+  constexpr int kMaxSessions = 10;
+  auto log = core::Logger("pursuit");
+  for (int session = 1;; ++session) {
+    try {
+      return services::RunTraining(participant, experiment, run, options, stop);
+    } catch (const services::LearnerLost& lost) {
+      const std::string how = "; continue it with: pursuit train --resume " + run.Path();
+      if (stop) throw;
+      if (experiment.train.behaviour != "wfnn") {
+        throw std::runtime_error(std::string(lost.what()) + "; a " + experiment.train.behaviour +
+                                 " run cannot continue without it (continuing supports wfnn)");
+      }
+      if (!learners_come_back) {
+        throw std::runtime_error(std::string(lost.what()) +
+                                 "; give --restart-failed to restart it" + how);
+      }
+      if (session >= kMaxSessions) {
+        throw std::runtime_error(std::string(lost.what()) + "; the learner was lost " +
+                                 std::to_string(session) + " times" + how);
+      }
+      options.version_floor = std::max(options.version_floor, lost.LastVersion());
+      try {
+        options.resume = services::LoadResumePoint(run.Path());
+      } catch (const core::UsageError& e) {
+        throw std::runtime_error(std::string(lost.what()) +
+                                 "; the run has no checkpoint to continue from yet (" + e.what() +
+                                 "); start it again");
+      }
+      options.resume->started_at = core::MonotonicSeconds();
+      options.resume->reason = lost.what();
+      log->warn("{}; the run continues from checkpoint {} once a learner is back", lost.what(),
+                options.resume->seq);
+    }
+  }
+}
+}  // namespace
 
 void AddTrainOptions(CLI::App& cmd, TrainArgs& args) {
   cmd.add_option("experiment", args.experiment,
@@ -32,6 +83,9 @@ void AddTrainOptions(CLI::App& cmd, TrainArgs& args) {
   cmd.add_option("--set", args.sets, "override a YAML key: --set train.episodes=8 (repeatable)");
   cmd.add_flag("--attach", args.attach,
                "use the services already on --domain instead of starting them");
+  cmd.add_flag("--restart-failed", args.restart_failed,
+               "restart a local service that dies during the run (a lost learner's run "
+               "continues from its newest checkpoint); not with --attach");
   services::AddCommonFlags(cmd, args.flags);
   cmd.callback([&cmd, &args] { args.domain_given = cmd.count("--domain") > 0; });
 }
@@ -60,6 +114,11 @@ int RunTrain(TrainArgs& args) {
                                ": no config.yaml in it (not a run directory of pursuit train)");
       }
     }
+    if (args.restart_failed && args.attach) {
+      throw core::UsageError(
+          "--restart-failed restarts the services pursuit train starts; attached services are "
+          "restarted by whoever runs them (deploy/systemd's units restart on failure)");
+    }
     const services::Experiment experiment = services::LoadExperiment(experiment_file, args.sets);
     if (resume) {
       if (experiment.train.behaviour != "wfnn") {
@@ -86,21 +145,27 @@ int RunTrain(TrainArgs& args) {
                    out.c_str());
       stop = true;
     });
-    std::vector<services::ChildProcess> children;
+    services::CleanStaleSharedMemoryAtStart();
+    std::unique_ptr<services::ServiceSupervisor> local_services;
     if (!args.attach) {
       services::LocalServices local;
       local.simulators = experiment.services.simulators;
       local.slots = experiment.services.slots;
       local.evaluator = !experiment.eval.scenarios.empty();
       local.learner_args = {"--experiment", run.File("config.yaml")};
-      children = services::StartLocalServices(local, domain, out + "/logs", args.flags.log_level);
+      local_services = std::make_unique<services::ServiceSupervisor>(
+          services::LocalServiceCommands(local, domain, out + "/logs", args.flags.log_level),
+          args.restart_failed);
       core::Logger("pursuit")->info("started {} local services on DDS domain {} (logs in {}/logs)",
-                                    children.size(), domain, out);
+                                    local_services->Size(), domain, out);
     }
     transport::Participant participant({domain, "pursuit-coordinator"});
-    const nlohmann::json report = services::RunTraining(
-        participant, experiment, run, services::CoordinatorOptions{args.flags.id, true, point},
-        stop);
+    services::CoordinatorOptions options{args.flags.id, true, point};
+    if (local_services) {
+      options.restarted_services = [&local_services] { return local_services->Restarts(); };
+    }
+    const nlohmann::json report = RunSurvivingLearnerLoss(participant, experiment, run, options,
+                                                          stop, args.attach || args.restart_failed);
     if (report.contains("eval_by_policy")) {
       std::printf("%s", services::FormatEvalTable(report["eval_by_policy"]).c_str());
     }
@@ -109,7 +174,7 @@ int RunTrain(TrainArgs& args) {
                 static_cast<unsigned long long>(report["episodes"].get<uint64_t>()),
                 report["wall_s"].get<double>());
     std::printf("run directory: %s\n", out.c_str());
-    for (auto& c : children) c.Stop();
+    if (local_services) local_services->StopAll();
     return stop ? 130 : 0;
   });
 }

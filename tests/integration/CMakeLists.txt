@@ -4,7 +4,7 @@ pursuit_add_gtest(pursuit_in_process_tests LABEL integration
   LIBS pursuit::services)
 
 set(cli_tests cli_train_test cli_bad_input_test services_test transport_test fault_test
-  resume_test)
+  resume_test recovery_test)
 foreach(t IN LISTS cli_tests)
   pursuit_add_gtest(pursuit_${t} LABEL integration TIMEOUT 300
     SOURCES ${t}.cpp

@@ -1,10 +1,15 @@
-// Faults while training (issue: training that survives): a simulator killed with SIGKILL in the
-// middle of a run, and reproducibility of episodes however many simulators run them.
+// Faults while training (issue: training that survives): a simulator killed with SIGKILL or
+// hung with SIGSTOP in the middle of a run, and reproducibility of episodes however many
+// simulators run them. Domains 146-148 and 190.
 #include <gtest/gtest.h>
 
 #include <signal.h>
 
+#include <chrono>
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "pursuit/services/child_process.hpp"
@@ -65,6 +70,75 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   EXPECT_EQ(t["received_by_learners"], 8 * 900);
   EXPECT_EQ(t["duplicates_at_learners"], 0);
   EXPECT_GE(t["retried_attempts"], 1);  // the killed simulator's episodes ran again elsewhere
+}
+
+// Seconds since `start` when the train log first says `simulator` is gone (-1: never).
+double DetectedAfter(const std::string& train_log, std::chrono::system_clock::time_point start) {
+  std::ifstream in(train_log);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("is gone; episode") == std::string::npos) continue;
+    // "[hh:mm:ss.mmm] ..." in local time, like the signal's time below.
+    int h = 0, m = 0, sec = 0, ms = 0;
+    if (std::sscanf(line.c_str(), "[%d:%d:%d.%d]", &h, &m, &sec, &ms) != 4) continue;
+    const std::time_t t = std::chrono::system_clock::to_time_t(start);
+    std::tm local{};
+    ::localtime_r(&t, &local);
+    const double start_s = local.tm_hour * 3600.0 + local.tm_min * 60.0 + local.tm_sec +
+                           static_cast<double>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                   start.time_since_epoch())
+                                                   .count() %
+                                               1000) /
+                               1000.0;
+    return h * 3600.0 + m * 60.0 + sec + ms / 1000.0 - start_s;
+  }
+  return -1.0;
+}
+
+// A simulator stopped with SIGSTOP is hung, not dead: its heartbeats stop, so it is dropped and
+// its episodes run on the other simulator with a new attempt number. Continued with SIGCONT, it
+// finishes the steps it had in hand, and those late samples of the old attempts are dropped.
+TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
+  const std::string out = FreshDir("fault-stop");
+  std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
+  Services services("190", out + "-logs", 2);
+  ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "190", "--out",
+                      out, "--set", "train.episodes=16", "--set", "eval.scenarios=[]", "--set",
+                      "scenarios.head/swing.episode_s=60"},
+                     out + "-train.log");
+  const pid_t victim = services.processes[0].Pid();
+  bool running = false;
+  for (int i = 0; i < 100 && !running; ++i) {
+    const auto status = RunCommand(Bin("pursuit") + " status --domain 190 --json --wait 0.3");
+    const auto start = status.output.find('[');
+    if (start == std::string::npos) continue;
+    for (const auto& s : nlohmann::json::parse(status.output.substr(start))) {
+      running = running || (s["pid"] == victim && s["counters"]["steps"].get<double>() > 0);
+    }
+  }
+  ASSERT_TRUE(running) << "the simulator never started an episode";
+  const auto stopped_at = std::chrono::system_clock::now();
+  services.processes[0].Signal(SIGSTOP);
+  // Hung for 4 s: past the 2 s of heartbeats after which it is dropped, short of the 10 s
+  // participant lease after which DDS itself would forget it, and while the run goes on (16
+  // episodes take about 10 s here).
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  services.processes[0].Signal(SIGCONT);
+  const auto rc = train.Wait(180.0);
+  ASSERT_TRUE(rc.has_value());
+  ASSERT_EQ(*rc, 0);
+  const double detected = DetectedAfter(out + "-train.log", stopped_at);
+  std::printf("stopped simulator dropped after %.2f s\n", detected);
+  EXPECT_GT(detected, 0.0) << "the run never noticed the stopped simulator";
+  const auto report = ReadJson(out + "/report.json");
+  const auto& t = report["transitions"];
+  EXPECT_EQ(report["episodes"], 16);
+  EXPECT_EQ(report["env_steps"], 16 * 900);
+  EXPECT_EQ(t["published"], 16 * 900);
+  EXPECT_EQ(t["received_by_learners"], 16 * 900);
+  EXPECT_EQ(t["duplicates_at_learners"], 0);
+  EXPECT_GE(t["retried_attempts"], 1);
+  EXPECT_GE(t["late_samples_dropped"], 1);  // the old attempts' steps after SIGCONT
+  EXPECT_EQ(t["version_regressions"], 0);
 }
 
 nlohmann::json RewardsOfRun(const std::string& name, const std::string& domain, int simulators) {

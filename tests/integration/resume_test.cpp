@@ -200,6 +200,11 @@ TEST(Resume, BadInputsAreClearErrors) {
   r = RunCommand(Bin("pursuit") + " train " + kExperiment + " --resume " + dir + "/empty");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("not both"), std::string::npos) << r.output;
+  r = RunCommand(Bin("pursuit") + " train " + kExperiment + " --attach --restart-failed --domain 186");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--restart-failed restarts the services pursuit train starts"),
+            std::string::npos)
+      << r.output;
   r = RunCommand(Bin("pursuit") + " train --domain 186");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("give an experiment YAML, or --resume <run-dir>"), std::string::npos)

@@ -698,7 +698,8 @@ std::string CheckpointStore::PartPath(uint64_t seq, const std::string& part) con
   return (std::filesystem::path(directory_) / FileName(seq, part)).string();
 }
 
-uint64_t CheckpointStore::Save(const std::vector<CheckpointPart>& parts) {
+uint64_t CheckpointStore::Save(const std::vector<CheckpointPart>& parts,
+                              const std::function<void(uint64_t seq)>& after_parts) {
   ValidateParts(directory_, parts, latest_part_);
   const fs::path dir(directory_);
   std::error_code ec;
@@ -745,6 +746,8 @@ uint64_t CheckpointStore::Save(const std::vector<CheckpointPart>& parts) {
     }
     entry.parts[p.name] = PartEntry{file, p.bytes.size(), Sha256Hex(p.bytes)};
   }
+
+  if (after_parts) after_parts(seq);
 
   // 2. The manifest: from here on the new checkpoint exists.
   entries.push_back(std::move(entry));

@@ -134,6 +134,12 @@ void WfnnLearner::UpdateLocked(const ReplayTransition& t, WfnnTrainStats& stats)
   if (++since_publish_ >= config_.publish_every) PublishLocked();
 }
 
+void WfnnLearner::RaiseVersionTo(unsigned floor) {
+  unsigned now = version_.load();
+  while (now < floor && !version_.compare_exchange_weak(now, floor)) {
+  }
+}
+
 void WfnnLearner::Publish() {
   std::lock_guard lock(learn_mutex_);
   PublishLocked();

@@ -171,10 +171,10 @@ StepOutcome SnakeEnv::Step(std::span<const double> action) {
       break;
     case SnakeControlMode::kIndirectPlus:
       // Offsets from Table 3.1's gait: an action of 0 is the nominal frequency and amplitude.
-      command.frequency_scale =
-          std::clamp(1.0 + action[1], g.min_frequency_scale, g.max_frequency_scale);
-      command.amplitude_scale =
-          std::clamp(1.0 + action[2], g.min_amplitude_scale, g.max_amplitude_scale);
+      command.frequency_scale = std::clamp(1.0 + g.scale_action_gain * action[1],
+                                           g.min_frequency_scale, g.max_frequency_scale);
+      command.amplitude_scale = std::clamp(1.0 + g.scale_action_gain * action[2],
+                                           g.min_amplitude_scale, g.max_amplitude_scale);
       [[fallthrough]];
     case SnakeControlMode::kIndirect:
       command.bias = std::clamp(action[0], -g.max_bias, g.max_bias);

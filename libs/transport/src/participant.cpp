@@ -1,12 +1,15 @@
 #include "pursuit/transport/participant.hpp"
 
+#include <unistd.h>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <mutex>
 #include <stdexcept>
+
+#include "pursuit/transport/shm_cleanup.hpp"
 
 namespace pursuit::transport {
 
@@ -45,6 +48,12 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   // ROS_DISCOVERY_SERVER environment variable.
   dds::DomainParticipantQos qos = dds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
   qos.name(options.name);
+  // Never the port of a killed process (see shm_cleanup.hpp), unless the user's XML profile
+  // fixed the id.
+  if (qos.wire_protocol().participant_id < 0) {
+    qos.wire_protocol().participant_id =
+        ChooseParticipantId(options.domain_id, "/dev/shm", static_cast<int>(::getpid() % 120));
+  }
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = Seconds(options.lease_s);
   discovery.leaseDuration_announcementperiod = Seconds(options.announcement_s);

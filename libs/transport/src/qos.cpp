@@ -32,7 +32,10 @@ void Apply(Purpose purpose, Qos& qos) {
       qos.history().depth = 1;
       break;
     case Purpose::kHeartbeat:
-      qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      // Volatile: a latched "running" of a process killed with SIGKILL was replayed to every
+      // directory created until its participant's lease ran out, so a fresh coordinator counted a
+      // dead learner as live. Heartbeats come every kHeartbeatPeriodS, so a late joiner waits
+      // no longer than that.
       qos.history().depth = 1;
       qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
       qos.liveliness().lease_duration = Seconds(kLivelinessLeaseS);

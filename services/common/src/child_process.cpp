@@ -109,26 +109,36 @@ std::string ExecutableDirectory() {
   return exe.parent_path().string();
 }
 
+std::vector<ServiceCommand> LocalServiceCommands(const LocalServices& what, int domain,
+                                                 const std::string& log_dir,
+                                                 const std::string& log_level) {
+  const std::string bin = ExecutableDirectory();
+  const std::string d = std::to_string(domain);
+  std::vector<ServiceCommand> commands;
+  const auto add = [&](const std::string& program, const std::string& name,
+                       const std::vector<std::string>& extra) {
+    std::vector<std::string> argv{bin + "/" + program, "--domain", d, "--log-level", log_level};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    commands.push_back({name, argv, log_dir + "/" + name + ".log"});
+  };
+  for (int i = 0; i < what.simulators; ++i) {
+    add("pursuit-simulator", "simulator-" + std::to_string(i),
+        {"--slots", std::to_string(what.slots)});
+  }
+  if (what.perception) add("pursuit-perception", "perception", {});
+  if (what.learner) add("pursuit-learner", "learner", what.learner_args);
+  if (what.evaluator) add("pursuit-evaluator", "evaluator", {});
+  return commands;
+}
+
 std::vector<ChildProcess> StartLocalServices(const LocalServices& what, int domain,
                                              const std::string& log_dir,
                                              const std::string& log_level) {
   std::filesystem::create_directories(log_dir);
-  const std::string bin = ExecutableDirectory();
-  const std::string d = std::to_string(domain);
   std::vector<ChildProcess> children;
-  const auto start = [&](const std::string& name, const std::string& log,
-                         std::vector<std::string> extra) {
-    std::vector<std::string> argv{bin + "/" + name, "--domain", d, "--log-level", log_level};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    children.emplace_back(argv, log_dir + "/" + log + ".log");
-  };
-  for (int i = 0; i < what.simulators; ++i) {
-    start("pursuit-simulator", "simulator-" + std::to_string(i),
-          {"--slots", std::to_string(what.slots)});
+  for (const auto& c : LocalServiceCommands(what, domain, log_dir, log_level)) {
+    children.emplace_back(c.argv, c.log_file);
   }
-  if (what.perception) start("pursuit-perception", "perception", {});
-  if (what.learner) start("pursuit-learner", "learner", what.learner_args);
-  if (what.evaluator) start("pursuit-evaluator", "evaluator", {});
   return children;
 }
 

@@ -4,8 +4,9 @@
 #include <cstdlib>
 #include <ctime>
 #include <deque>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <set>
 #include <map>
 #include <sstream>
@@ -43,12 +44,24 @@ using CheckpointRequester =
 // Asks the learner to write (or restore) a checkpoint; a write first waits for the experience
 // the ledger counts and pays the replay debt. Throws with the learner's error.
 msg::CheckpointReply CallLearner(CheckpointRequester& requester, const msg::CheckpointRequest& request,
-                                 double wait_for_service_s) {
+                                 double wait_for_service_s,
+                                 const std::function<bool()>& learner_gone = {}) {
   if (!requester.WaitForService(
           std::chrono::milliseconds(static_cast<int64_t>(wait_for_service_s * 1000.0)))) {
     throw std::runtime_error("no learner answers checkpoint requests on the domain");
   }
-  const auto reply = requester.Call(request, std::chrono::seconds(900));
+  // A restore is idempotent and is sent again every 5 s (for up to 60 s) until a learner answers:
+  // just after a learner died DDS still matches its endpoints for the participant lease, so the
+  // service looks present, and a request written before the new learner's reader matched is
+  // never delivered to it (requests are volatile). A write is sent once and may take long (the
+  // learner first pays its replay debt).
+  const bool restore = request.restore();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(restore ? 60 : 900);
+  std::optional<msg::CheckpointReply> reply;
+  while (!reply && std::chrono::steady_clock::now() < deadline) {
+    reply = requester.Call(request, std::chrono::seconds(restore ? 5 : 900), learner_gone);
+    if (!restore || (learner_gone && learner_gone())) break;
+  }
   const std::string what = request.restore() ? "restore checkpoint from " : "checkpoint ";
   if (!reply) throw std::runtime_error("the learner did not " + std::string(request.restore() ? "restore" : "write") + " checkpoint " + request.path() + " in time");
   if (reply->status() != 0) throw std::runtime_error(what + request.path() + ": " + reply->error());
@@ -192,7 +205,9 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   std::vector<std::string> needed{"simulator", "perception", "learner"};
   if (!experiment.eval.scenarios.empty()) needed.push_back("evaluator");
   WaitForServices(peers, needed, experiment.services.wait_for_services_s);
-  const size_t learners = peers.Live("learner").size();
+  std::set<std::string> learner_ids;
+  for (const auto& l : peers.Live("learner")) learner_ids.insert(l.service_id());
+  const size_t learners = learner_ids.size();
   // Experience is volatile: wait until every learner's reader is matched before sending any.
   const double match_until = core::MonotonicSeconds() + 10.0;
   while (experience.MatchedReaders() < static_cast<int>(learners) &&
@@ -230,6 +245,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     request.path(checkpoint_link);
     request.restore(true);
     request.seq(options.resume->seq);
+    request.min_version(options.version_floor);
     const msg::CheckpointReply reply = CallLearner(*checkpointer, request, 15.0);
     resumed = {{"from_checkpoint_seq", reply.seq()},
                {"checkpoint", reply.path()},
@@ -239,7 +255,8 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
                {"restored_updates", reply.updates()},
                {"restore_s", reply.seconds()},
                {"resume_s", core::MonotonicSeconds() - options.resume->started_at},
-               {"rejected", options.resume->rejected}};
+               {"rejected", options.resume->rejected},
+               {"reason", options.resume->reason}};
     if (!reply.identical()) {
       log->error("the restored learner re-serialises to other bytes than checkpoint {}",
                  reply.path());
@@ -249,7 +266,8 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   }
 
   EpisodeRunner runner(participant, peers,
-                       RunnerOptions{topics::kLearnerActor, experiment.services.lease_s, 0.0});
+                       RunnerOptions{topics::kLearnerActor, experiment.services.lease_s, 0.0,
+                                     options.version_floor});
   core::ProgressBar bar(streaming ? "train (ppo iterations)" : "train",
                         streaming ? experiment.learner.ppo_iterations : episode_count);
   uint64_t env_steps = 0;
@@ -344,6 +362,21 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
                           {"resumed", resumes},
                           {"wall_time_unix", static_cast<double>(std::time(nullptr))}};
   };
+  // A learner that leaves the domain ends this session of the run (LearnerLost below): its
+  // replay buffer is gone, so the run continues from the newest checkpoint.
+  std::string lost_learner;
+  double next_learner_check = 0.0;
+  const auto learner_lost = [&] {
+    const double now = core::MonotonicSeconds();
+    if (!lost_learner.empty() || now < next_learner_check) return !lost_learner.empty();
+    next_learner_check = now + 0.2;
+    std::set<std::string> live;
+    for (const auto& l : peers.Live("learner")) live.insert(l.service_id());
+    for (const auto& l : learner_ids) {
+      if (live.count(l) == 0) lost_learner = l;
+    }
+    return !lost_learner.empty();
+  };
   nlohmann::json checkpoints_written = nlohmann::json::array();
   int checkpoint_failures = 0;
   const auto write_checkpoint = [&](double wait_for_service_s) {
@@ -352,7 +385,8 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     request.path(checkpoint_link);
     request.ledger(make_ledger().dump());
     request.expect_transitions(published.load());
-    const msg::CheckpointReply reply = CallLearner(*checkpointer, request, wait_for_service_s);
+    const msg::CheckpointReply reply =
+        CallLearner(*checkpointer, request, wait_for_service_s, learner_lost);
     checkpoints_written.push_back({{"seq", reply.seq()},
                                    {"episodes_done", episodes_done},
                                    {"write_s", reply.seconds()}});
@@ -376,7 +410,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       // Never drop experience: a full writer history (a slow learner) blocks the run instead.
       if (!experience.WriteReliably(batch, [&] {
             log->warn("experience writer is full (learner slow or gone); retrying");
-            return !stop && experience.MatchedReaders() > 0;
+            return !stop && experience.MatchedReaders() > 0 && !learner_lost();
           })) {
         log->error("experience batch {} of {} transitions not delivered: no learner", batch_id,
                    end - start);
@@ -433,8 +467,8 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
         progress(iteration);
       }
     };
-    hooks.enough = [&] { return streamed_steps >= step_budget; };
   }
+  hooks.enough = [&] { return (streaming && streamed_steps >= step_budget) || learner_lost(); };
 
   runner.Run(
       specs,
@@ -474,7 +508,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
         progress(static_cast<long>(episodes_done));
         const int every = experiment.train.checkpoint_every;
         if (checkpointer && every > 0 && episodes_done % static_cast<uint64_t>(every) == 0 &&
-            episodes_done < static_cast<uint64_t>(episode_count) && !stop) {
+            episodes_done < static_cast<uint64_t>(episode_count) && !stop && !learner_lost()) {
           try {
             write_checkpoint(15.0);
           } catch (const std::exception& e) {  // the run goes on; the next one may succeed
@@ -486,6 +520,13 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       },
       stop, hooks);
   const double train_s = wall.Seconds();
+  if (learner_lost() && !stop) {
+    const auto& c = runner.Counters();
+    throw LearnerLost("learner " + lost_learner + " left the domain after " +
+                          std::to_string(episodes_done) + " episode(s); " +
+                          std::to_string(c.committed) + " were committed in this session",
+                      c.max_policy_version);
+  }
   if (options.progress) {
     std::ostringstream suffix;
     suffix << env_steps << " steps in " << static_cast<int>(train_s) << " s";
@@ -527,7 +568,10 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       {"committed_episodes", committed_before + counters.committed},
       {"failed_episodes", failed_ids.size()},
       {"retried_attempts", counters.retried},
-      {"duplicates_dropped", counters.duplicates}};
+      {"duplicates_dropped", counters.duplicates},
+      {"late_samples_dropped", counters.stale},
+      {"max_policy_version", counters.max_policy_version},
+      {"version_regressions", counters.version_regressions}};
   if (!streaming) {
     uint64_t sum = 0;
     for (const auto& [episode, n] : lengths) sum += n;
@@ -543,6 +587,10 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       checkpoint = reply.path();
       report["checkpoint"] = CheckpointJson(reply);
     } catch (const std::exception& e) {
+      if (!stop && learner_lost()) {
+        throw LearnerLost("learner " + lost_learner + " left the domain during the last checkpoint",
+                          runner.Counters().max_policy_version);
+      }
       if (!stop) throw;
       log->error("no checkpoint written at the stop: {}", e.what());
       report["checkpoint_error"] = e.what();
@@ -586,6 +634,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   }
   report["eval"] = eval;
   report["wall_s"] = wall.Seconds();
+  if (options.restarted_services) report["restarted_services"] = options.restarted_services();
   nlohmann::json stored = report;
   stored["eval_by_policy"] = eval_by_policy;
   for (auto& [policy, scenarios] : stored["eval_by_policy"].items()) {

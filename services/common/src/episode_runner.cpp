@@ -16,6 +16,7 @@ EpisodeRunner::EpisodeRunner(transport::Participant& participant, const PeerDire
                              RunnerOptions options)
     : peers_(peers),
       options_(std::move(options)),
+      counters_{.max_policy_version = options_.version_floor},
       commands_(participant, topics::kEpisodeCommand, Purpose::kControl),
       observations_(participant, topics::kObservation, Purpose::kControl,
                     [this](msg::Observation&& m) {
@@ -90,6 +91,11 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
   std::map<coord::EpisodeKey, uint32_t> env_of;  // open attempt -> env id
 
   while (!scheduler.Idle() && !stop) {
+    if (hooks.enough && hooks.enough()) {
+      for (const auto& [key, assignment] : running) Dispatch(assignment, true);
+      log->info("run ends early: {} episode(s) still running were stopped", running.size());
+      break;
+    }
     const double now = core::MonotonicSeconds();
     RefreshSimulators(scheduler);
     for (const auto& key : lost_attempts_) {
@@ -140,6 +146,13 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
             if constexpr (std::is_same_v<T, msg::Observation>) {
               assembler.AddObservation(key, m.step(), FromMsg(m));
             } else if constexpr (std::is_same_v<T, msg::Action>) {
+              if (env != env_of.end()) {  // an action of this run's open episodes
+                if (m.policy_version() < counters_.max_policy_version) {
+                  ++counters_.version_regressions;
+                } else {
+                  counters_.max_policy_version = m.policy_version();
+                }
+              }
               assembler.AddAction(key, m.step(), FromMsg(m));
             } else {
               assembler.AddReward(key, m.step(), FromMsg(m));
@@ -162,11 +175,6 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
         ++counters_.committed;
       }
       on_episode(std::move(done));
-    }
-    if (hooks.enough && hooks.enough()) {
-      for (const auto& [key, assignment] : running) Dispatch(assignment, true);
-      log->info("run ends early: {} episode(s) still running were stopped", running.size());
-      break;
     }
   }
   counters_.duplicates = assembler.Duplicates();

@@ -1,8 +1,14 @@
 #include "pursuit/services/learner_service.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <sstream>
+#include <thread>
 
 #include "pursuit/core/checkpoint_store.hpp"
 #include "pursuit/core/sha256.hpp"
@@ -229,6 +235,24 @@ core::CheckpointStore StoreOf(const msg::CheckpointRequest& request) {
                                kCheckpointsKept, "learner");
 }
 
+// Fault injection for the tests of a learner killed while it writes a checkpoint:
+// PURSUIT_FAULT_CHECKPOINT_PAUSE=<seq>:<seconds> makes checkpoint <seq> pause that long between
+// its parts and its manifest. Unset (always, outside those tests), it does nothing.
+std::function<void(uint64_t)> FaultPauseAfterParts() {
+  const char* env = std::getenv("PURSUIT_FAULT_CHECKPOINT_PAUSE");
+  unsigned long long at_seq = 0;
+  double pause_s = 0.0;
+  if (env == nullptr || std::sscanf(env, "%llu:%lf", &at_seq, &pause_s) != 2 || pause_s <= 0.0) {
+    return {};
+  }
+  return [at_seq, pause_s](uint64_t seq) {
+    if (seq != at_seq) return;
+    core::Logger("learner")->warn(
+        "fault injection: checkpoint {} pauses {:.1f} s before its manifest", seq, pause_s);
+    std::this_thread::sleep_for(std::chrono::duration<double>(pause_s));
+  };
+}
+
 std::vector<core::CheckpointPart> Parts(std::string learner, const std::string& ledger) {
   return {{"learner", std::move(learner)}, {"ledger", ledger.empty() ? "{}" : ledger}};
 }
@@ -259,7 +283,7 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
       ppo_->Learner().Serialize(bytes);
       auto store = StoreOf(request);
       const std::string sha = core::Sha256Hex(bytes.str());
-      const uint64_t seq = store.Save(Parts(bytes.str(), request.ledger()));
+      const uint64_t seq = store.Save(Parts(bytes.str(), request.ledger()), FaultPauseAfterParts());
       reply.status(0);
       reply.path(store.PartPath(seq, "learner"));
       reply.seq(seq);
@@ -301,7 +325,7 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
     wfnn->Publish();
     const std::string bytes = wfnn->Serialize();
     auto store = StoreOf(request);
-    const uint64_t seq = store.Save(Parts(bytes, request.ledger()));
+    const uint64_t seq = store.Save(Parts(bytes, request.ledger()), FaultPauseAfterParts());
     reply.status(0);
     reply.path(store.PartPath(seq, "learner"));
     reply.seq(seq);
@@ -355,7 +379,14 @@ msg::CheckpointReply LearnerService::RestoreCheckpoint(const msg::CheckpointRequ
     {
       std::scoped_lock lock(mutex_, seen_mutex_, train_mutex_);
       std::lock_guard<std::mutex> ptr_lock(wfnn_mutex_);
+      // Versions go on above both the dead learner's (the coordinator's floor) and our own
+      // (a coordinator that was restarted while this learner lived on).
+      restored->RaiseVersionTo(std::max<unsigned>(request.min_version(), wfnn_ ? wfnn_->Version() : 0));
       wfnn_ = restored;
+      // Counts restart with the restored buffer: the episodes committed after the checkpoint
+      // run again with their ids and attempt numbers, and must not count as duplicates.
+      seen_transitions_.clear();
+      transitions_ = 0;
       updates_owed_ = 0.0;
       updates_ = restored->UpdateCount();
     }

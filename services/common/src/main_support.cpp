@@ -12,6 +12,7 @@
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
+#include "pursuit/transport/shm_cleanup.hpp"
 
 namespace pursuit::services {
 
@@ -48,6 +49,16 @@ int GuardedMain(const std::string& program, const std::function<int()>& body) {
   }
 }
 
+void CleanStaleSharedMemoryAtStart() {
+  const transport::ShmCleanup cleaned = transport::CleanStaleSharedMemory();
+  if (cleaned.zombies > 0) {
+    core::Logger("shm")->info(
+        "removed {} shared-memory segment(s) and port(s) of Fast DDS left by killed processes "
+        "({} files in /dev/shm)",
+        cleaned.zombies, cleaned.removed.size());
+  }
+}
+
 namespace {
 // A service started by `pursuit train`/`eval` (which set PURSUIT_PARENT_PID) stops when that
 // process dies, even by SIGKILL, instead of lingering on the domain as an orphan.
@@ -70,6 +81,7 @@ int RunServiceMain(const std::string& program, const CommonFlags& flags,
       stop_early = true;
       if (Service* s = running.load()) s->Stop();
     });
+    CleanStaleSharedMemoryAtStart();
     transport::Participant participant({flags.domain, program});
     std::unique_ptr<Service> service = make(participant);
     running = service.get();

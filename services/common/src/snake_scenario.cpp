@@ -26,7 +26,7 @@ void ApplyGait(const core::ConfigNode& n, sim::SlitheringGaitConfig& g) {
   n.RejectUnknownKeys({"amplitude_deg", "phase_shift_deg", "omega_rad_s", "reduction_y",
                        "reduction_z", "smoothness_p", "bias_min_radius_m", "max_bias",
                        "head_correction", "min_frequency_scale", "max_frequency_scale",
-                       "min_amplitude_scale", "max_amplitude_scale"});
+                       "min_amplitude_scale", "max_amplitude_scale", "scale_action_gain"});
   constexpr double kDeg = sim::kSnakeDegToRad;
   g.amplitude_rad = n.GetDouble("amplitude_deg", g.amplitude_rad / kDeg, 0.0, 90.0) * kDeg;
   g.phase_shift_rad = n.GetDouble("phase_shift_deg", g.phase_shift_rad / kDeg, -180.0, 180.0) *
@@ -46,6 +46,7 @@ void ApplyGait(const core::ConfigNode& n, sim::SlitheringGaitConfig& g) {
   g.max_frequency_scale = n.GetDouble("max_frequency_scale", g.max_frequency_scale, 0.0, 10.0);
   g.min_amplitude_scale = n.GetDouble("min_amplitude_scale", g.min_amplitude_scale, 0.0, 10.0);
   g.max_amplitude_scale = n.GetDouble("max_amplitude_scale", g.max_amplitude_scale, 0.0, 10.0);
+  g.scale_action_gain = n.GetDouble("scale_action_gain", g.scale_action_gain, 1e-3, 10.0);
   if (g.min_frequency_scale > g.max_frequency_scale) {
     n.Problems().Add(n.Where("min_frequency_scale") + ": must not exceed max_frequency_scale");
   }
@@ -174,10 +175,11 @@ ActionBounds SnakeActionBounds(const sim::SnakeScenarioConfig& scenario) {
   }
   ActionBounds bounds{{-g.max_bias}, {g.max_bias}};
   if (scenario.mode == sim::SnakeControlMode::kIndirectPlus) {
-    bounds.low.push_back(g.min_frequency_scale - 1.0);
-    bounds.high.push_back(g.max_frequency_scale - 1.0);
-    bounds.low.push_back(g.min_amplitude_scale - 1.0);
-    bounds.high.push_back(g.max_amplitude_scale - 1.0);
+    const double k = g.scale_action_gain;
+    bounds.low.push_back((g.min_frequency_scale - 1.0) / k);
+    bounds.high.push_back((g.max_frequency_scale - 1.0) / k);
+    bounds.low.push_back((g.min_amplitude_scale - 1.0) / k);
+    bounds.high.push_back((g.max_amplitude_scale - 1.0) / k);
   }
   return bounds;
 }

@@ -289,10 +289,21 @@ TEST(SnakeEnv, DirectModeClipsToJointLimits) {
 TEST(SnakeEnv, IndirectPlusScalesAreClipped) {
   SnakeScenarioConfig c = Open(SnakeControlMode::kIndirectPlus);
   c.gait.head_correction = SnakeHeadCorrection::kNone;
+  // The default gain: -30 units of action are -3 in scale, clipped to amplitude 0.
   SnakeEnv still(c);
-  const double zero_amplitude[3] = {0.0, 0.0, -3.0};  // amplitude scale 1 - 3 clipped to 0
+  const double zero_amplitude[3] = {0.0, 0.0, -30.0};
   for (int k = 0; k < 20; ++k) still.Step(zero_amplitude);
   for (int j = 0; j < 8; ++j) EXPECT_NEAR(still.Reading().proprioception[8 + j], 0.0, 1e-12);
+  // -3 units are only -0.3 in scale: the gait still moves the joints.
+  SnakeEnv damped(c);
+  const double less_amplitude[3] = {0.0, 0.0, -3.0};
+  for (int k = 0; k < 20; ++k) damped.Step(less_amplitude);
+  double largest = 0.0;
+  for (int j = 0; j < 8; ++j) {
+    largest = std::max(largest, std::abs(damped.Reading().proprioception[8 + j]));
+  }
+  EXPECT_GT(largest, 0.02);
+  c.gait.scale_action_gain = 1.0;  // one unit of action is one unit of scale
   SnakeEnv biased(c);
   const double far_bias[3] = {-50.0, 0.0, -1.0};  // b clipped to -10: offset -0.035 rad
   for (int k = 0; k < 20; ++k) biased.Step(far_bias);

@@ -17,6 +17,7 @@
 // One writer per directory at a time (no locking); readers in other processes are safe.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -50,7 +51,10 @@ class CheckpointStore {
   // intact. Failing to delete an old checkpoint's files only logs a warning (the next Save
   // retries). If MANIFEST.json is missing or unparsable, the checkpoints found by scanning are
   // re-listed in the new manifest with checksums of their files as they are now.
-  uint64_t Save(const std::vector<CheckpointPart>& parts);
+  // `after_parts` runs once every part is on disk and before the manifest lists them: the fault
+  // tests pause there, so that a process killed in the middle of a Save is a test, not a hope.
+  uint64_t Save(const std::vector<CheckpointPart>& parts,
+                const std::function<void(uint64_t seq)>& after_parts = {});
 
   // The newest checkpoint whose every part exists and matches the manifest's size and sha256;
   // corrupt or missing ones are skipped with a logged warning, the reason recorded in Warnings().

@@ -74,6 +74,10 @@ class WfnnLearner final : public Policy {
   Matrix Act(const Matrix& observations) override;
   // Number of publishes of the learner weights to the acting copy.
   unsigned Version() const override { return version_.load(); }
+  // Raises the version to at least `floor` (never lowers it). A learner restored from a
+  // checkpoint after its predecessor died continues above the last version that predecessor
+  // handed out, so that versions seen by the coordinator never go backwards.
+  void RaiseVersionTo(unsigned floor);
 
   // The acting copy's greedy actions; no exploration, no RNG use.
   Matrix GreedyActions(const Matrix& observations) const;

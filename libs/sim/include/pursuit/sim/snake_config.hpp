@@ -27,10 +27,12 @@ enum class SnakeControlMode {
   // 1 value: the gait's bias b, clipped to [-10, 10] (seed 002 §4.2); the gait of eqs. 3.1-3.3
   // runs inside the env at every physics step with Table 3.1's other parameters.
   kIndirect,
-  // 3 values: bias b in [-10, 10], then frequency scale - 1 and amplitude scale - 1 (0 is Table
-  // 3.1's gait). The frequency scale in [min_frequency_scale, max_frequency_scale] multiplies
-  // omega (the phase is integrated, so changing it never jumps the wave); the amplitude scale in
-  // [min_amplitude_scale, max_amplitude_scale] multiplies every A_i. Each is clipped to its range. Our extension: the thesis' conclusion asks for exactly this control.
+  // 3 values: bias b in [-10, 10], then the frequency and amplitude scales' offsets from 1 in
+  // units of scale_action_gain (0 is Table 3.1's gait). The frequency scale in
+  // [min_frequency_scale, max_frequency_scale] multiplies omega (the phase is integrated, so
+  // changing it never jumps the wave); the amplitude scale in [min_amplitude_scale,
+  // max_amplitude_scale] multiplies every A_i. Each is clipped to its range. Our extension: the
+  // thesis' conclusion asks for exactly this control.
   kIndirectPlus,
 };
 
@@ -101,6 +103,11 @@ struct SlitheringGaitConfig {
   double max_frequency_scale = 1.5;
   double min_amplitude_scale = 0.0;
   double max_amplitude_scale = 1.5;
+  // Scale change per unit of action: frequency_scale = 1 + scale_action_gain * action[1] (and the
+  // same for the amplitude). With gain 1 PPO's initial exploration (std 1 per action) spans the
+  // whole range of both scales on most steps, and the agent learned half as fast as the indirect
+  // one; 0.1 lets it start near Table 3.1's gait and move away as it learns (README, snake).
+  double scale_action_gain = 0.1;
 };
 
 // The vision sensor in the head (seed 002 §4.1.3), rendered by a ray caster: one ray per pixel

@@ -19,8 +19,12 @@ struct ParticipantOptions {
   int domain_id = 0;
   std::string name = "pursuit";
   // Participant lease: a process that dies is dropped by its peers after this long (Fast DDS's
-  // default is 20 s; DESIGN.md asks for quick detection of dead services).
-  double lease_s = 2.0;
+  // default is 20 s). Dead services are detected sooner, by their status heartbeats (2 s, see
+  // PeerDirectory); this lease only frees DDS's resources. It was 2 s, and under a load average
+  // of 16 one side expired the other while the other did not: Fast DDS then re-discovers the
+  // participant but never re-matches its endpoints (eProsima/Fast-DDS#155), and an evaluator
+  // lost both simulators of its run for good. 10 s outlasts any stall seen here.
+  double lease_s = 10.0;
   double announcement_s = 0.5;
 };
 

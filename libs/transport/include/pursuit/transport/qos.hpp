@@ -10,7 +10,7 @@ enum class Purpose {
   kControl,     // per-env control streams: reliable, volatile, a few samples per instance
   kExperience,  // pooled transitions: reliable, keep-all with bounded resources
   kLatched,     // state a late joiner needs (snapshots, run config): transient-local keep-last-1
-  kHeartbeat,   // service status: latched, with a deadline and automatic liveliness
+  kHeartbeat,   // service status: volatile keep-last-1, with a deadline and automatic liveliness
   kRequest,     // request/reply traffic: reliable, volatile
 };
 

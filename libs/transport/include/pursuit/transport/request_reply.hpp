@@ -43,8 +43,10 @@ class Requester {
     return false;
   }
 
-  // Sends `request` and waits up to `timeout` for its reply; nullopt on timeout.
-  std::optional<Reply> Call(Request request, std::chrono::milliseconds timeout) {
+  // Sends `request` and waits up to `timeout` for its reply; nullopt on timeout, or as soon as
+  // `give_up` (checked every 100 ms) says the replier is gone.
+  std::optional<Reply> Call(Request request, std::chrono::milliseconds timeout,
+                            const std::function<bool()>& give_up = {}) {
     uint64_t id = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -59,7 +61,16 @@ class Requester {
       return std::nullopt;
     }
     std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, timeout, [&] { return waiting_[id].has_value(); });
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (!waiting_[id].has_value() && std::chrono::steady_clock::now() < until) {
+      cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return waiting_[id].has_value(); });
+      if (give_up && !waiting_[id].has_value()) {
+        lock.unlock();  // give_up may take other locks
+        const bool gone = give_up();
+        lock.lock();
+        if (gone) break;
+      }
+    }
     std::optional<Reply> out = std::move(waiting_[id]);
     waiting_.erase(id);
     return out;

@@ -47,6 +47,17 @@ struct LocalServices {
   std::vector<std::string> learner_args;  // e.g. --experiment <run>/config.yaml
 };
 
+struct ServiceCommand {
+  std::string name;  // log name, e.g. simulator-0
+  std::vector<std::string> argv;
+  std::string log_file;
+};
+
+// The command lines of the services of `what` on `domain`, logs in `log_dir`/<name>.log.
+std::vector<ServiceCommand> LocalServiceCommands(const LocalServices& what, int domain,
+                                                 const std::string& log_dir,
+                                                 const std::string& log_level);
+
 // Starts the services of `what` on `domain`, logs in `log_dir`/<service>.log.
 std::vector<ChildProcess> StartLocalServices(const LocalServices& what, int domain,
                                              const std::string& log_dir,

@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,7 @@ struct ResumePoint {
   nlohmann::json ledger;              // its ledger
   std::vector<std::string> rejected;  // newer checkpoints that were not valid, and why
   double started_at = 0.0;            // core::MonotonicSeconds() when the resume began
+  std::string reason = "pursuit train --resume";  // or why the run continued by itself
 };
 
 // The newest valid checkpoint of <run_dir>/checkpoints and its ledger. Throws core::UsageError
@@ -44,6 +47,25 @@ struct CoordinatorOptions {
   std::string service_id;
   bool progress = true;
   std::optional<ResumePoint> resume;  // continue the run of this checkpoint
+  // The highest weight version a learner of this run handed out before (when a run continues
+  // after its learner died): the restored learner's versions continue above it.
+  unsigned version_floor = 0;
+  // The local services restarted so far (pursuit train --restart-failed), for report.json.
+  std::function<std::vector<std::string>()> restarted_services;
+};
+
+// Thrown by RunTraining when a learner it started with leaves the domain (killed, crashed): the
+// run stops its episodes, and what it recorded stays on disk. The run continues from its newest
+// valid checkpoint like `pursuit train --resume`, which `pursuit train` does by itself once a
+// learner is back (restarted with --restart-failed, or by whoever runs the attached services).
+class LearnerLost : public std::runtime_error {
+ public:
+  LearnerLost(const std::string& what, unsigned last_version)
+      : std::runtime_error(what), last_version_(last_version) {}
+  unsigned LastVersion() const { return last_version_; }
+
+ private:
+  unsigned last_version_;
 };
 
 // Returns report.json's content (also written to the run directory). Throws std::runtime_error

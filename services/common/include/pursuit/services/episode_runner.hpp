@@ -27,6 +27,9 @@ struct RunnerOptions {
   std::string actor;       // who answers observations: topics::kLearnerActor or a service id
   double lease_s = 15.0;
   double timeout_s = 0.0;  // give up after this long without progress (0: 4 leases)
+  // Weight versions handed out before this runner (a run continued after its learner died):
+  // an action of this run's episodes with a lower version counts as a version regression.
+  unsigned version_floor = 0;
 };
 
 struct RunnerCounters {
@@ -35,14 +38,17 @@ struct RunnerCounters {
   uint64_t retried = 0;
   uint64_t duplicates = 0;
   uint64_t stale = 0;
+  unsigned max_policy_version = 0;  // highest policy_version in this run's actions
+  uint64_t version_regressions = 0;  // actions with a version below one seen before
 };
 
 // Optional extras of a run: streaming transitions (on-policy learners) and an early end.
 struct RunHooks {
   // Called with every transition as soon as it is complete (see TransitionAssembler streaming).
   std::function<void(std::vector<coord::Transition>&&)> on_transitions;
-  // Checked after every batch of samples: true ends the run; episodes still running are stopped
-  // (EpisodeCommand with stop = true) and not reported.
+  // Checked at every turn of the run's loop (after each batch of samples, and every 50 ms while
+  // none come): true ends the run; episodes still running are stopped (EpisodeCommand with
+  // stop = true) and not reported.
   std::function<bool()> enough;
 };
 

@@ -30,6 +30,11 @@ void HandleStopSignals(std::function<void()> on_signal);
 // as "<program>: error: <what>".
 int GuardedMain(const std::string& program, const std::function<int()>& body);
 
+// Removes Fast DDS shared-memory files that killed processes left in /dev/shm (see
+// transport/shm_cleanup.hpp), logging how many. Every service and `pursuit train`/`eval` call it
+// before they create their participant.
+void CleanStaleSharedMemoryAtStart();
+
 // The whole life of a service process: participant, service, signals, Run().
 int RunServiceMain(const std::string& program, const CommonFlags& flags,
                    const std::function<std::unique_ptr<Service>(transport::Participant&)>& make);

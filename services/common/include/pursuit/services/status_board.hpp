@@ -1,5 +1,5 @@
 #pragma once
-// Service discovery and health. Every service publishes a ServiceStatus heartbeat (latched, with
+// Service discovery and health. Every service publishes a ServiceStatus heartbeat (volatile, with
 // deadline and liveliness QoS) every kHeartbeatPeriodS; a PeerDirectory keeps the latest status
 // of each peer, drops peers that fell silent for longer than the liveliness lease, and refuses
 // peers whose schema hash differs from ours with one clear error per peer.

@@ -1,0 +1,187 @@
+// Recovery of a WFNN run (issue: training that survives) from a learner killed while it writes a
+// checkpoint, from a learner killed under `pursuit train --restart-failed`, and from a killed
+// coordinator. After each the run completes with every committed transition received exactly
+// once, and weight versions never go backwards. Domains 191-193.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <stdlib.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "pursuit/core/checkpoint_store.hpp"
+#include "pursuit/services/child_process.hpp"
+#include "test_support.hpp"
+
+namespace pursuit::testing {
+namespace {
+
+using services::ChildProcess;
+
+const std::string kExperiment = SourceDir() + "/deploy/experiments/head-static-wfnn.yaml";
+// 8 episodes of 450 steps, a checkpoint every 2.
+const std::vector<std::string> kShort{"--log-level", "info",
+                                      "--set",       "eval.scenarios=[]",
+                                      "--set",       "train.episodes=8",
+                                      "--set",       "train.checkpoint_every=2",
+                                      "--set",       "scenarios.head/static.episode_s=30"};
+
+std::vector<std::string> TrainArgs(std::vector<std::string> head) {
+  head.insert(head.end(), kShort.begin(), kShort.end());
+  return head;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+template <typename Pred>
+bool WaitUntil(Pred pred, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+// The pid in a learner log's "learner-<host>-<pid> hosting ..." line (0: none yet).
+pid_t LearnerPidInLog(const std::string& log) {
+  const std::string text = ReadText(log);
+  const auto hosting = text.find(" hosting ");
+  if (hosting == std::string::npos) return 0;
+  const auto dash = text.rfind('-', hosting);
+  return static_cast<pid_t>(std::stol(text.substr(dash + 1, hosting - dash - 1)));
+}
+
+struct AttachedServices {
+  std::vector<ChildProcess> processes;
+  std::string domain;
+  std::string logs;
+  AttachedServices(const std::string& d, const std::string& log_dir) : domain(d), logs(log_dir) {
+    std::filesystem::remove_all(logs);  // the tests read these logs
+    std::filesystem::create_directories(logs);
+    processes.emplace_back(std::vector<std::string>{Bin("pursuit-simulator"), "--domain", domain,
+                                                    "--slots", "2"},
+                           logs + "/simulator.log");
+    processes.emplace_back(std::vector<std::string>{Bin("pursuit-perception"), "--domain", domain},
+                           logs + "/perception.log");
+  }
+  // Starts a learner; `fault` sets PURSUIT_FAULT_CHECKPOINT_PAUSE for it alone.
+  ChildProcess& StartLearner(const std::string& log, const std::string& fault = "") {
+    if (!fault.empty()) ::setenv("PURSUIT_FAULT_CHECKPOINT_PAUSE", fault.c_str(), 1);
+    processes.emplace_back(std::vector<std::string>{Bin("pursuit-learner"), "--domain", domain},
+                           logs + "/" + log);
+    ::unsetenv("PURSUIT_FAULT_CHECKPOINT_PAUSE");
+    return processes.back();
+  }
+};
+
+void ExpectEveryTransitionOnce(const nlohmann::json& report) {
+  EXPECT_EQ(report["episodes"], 8);
+  EXPECT_EQ(report["episode_returns"].size(), 8U);
+  const auto& t = report["transitions"];
+  EXPECT_EQ(t["committed_episodes"], 8);
+  EXPECT_EQ(t["failed_episodes"], 0);
+  EXPECT_EQ(t["sum_of_episode_lengths"], report["env_steps"]);
+  EXPECT_EQ(t["published"], report["env_steps"]);
+  EXPECT_EQ(t["received_by_learners"], report["env_steps"]);
+  EXPECT_EQ(t["duplicates_at_learners"], 0);
+  EXPECT_EQ(t["version_regressions"], 0);
+  // The learner that finished holds every committed transition, none twice.
+  EXPECT_EQ(report["checkpoint"]["replay_transitions"], report["env_steps"]);
+}
+
+TEST(Recovery, LearnerKilledWhileWritingACheckpointCostsOnlyTheEpisodesSinceThePreviousOne) {
+  const std::string out = FreshDir("recover-learner");
+  std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
+  AttachedServices services("191", out + "-logs");
+  ChildProcess& doomed = services.StartLearner("learner-1.log", "2:60");
+  ChildProcess train(TrainArgs({Bin("pursuit"), "train", kExperiment, "--attach", "--domain",
+                                "191", "--out", out}),
+                     out + "-train.log");
+  // Checkpoint 2 (after 4 episodes) pauses between its parts and its manifest: kill it there.
+  ASSERT_TRUE(WaitUntil(
+      [&] { return ReadText(out + "-logs/learner-1.log").find("checkpoint 2 pauses") !=
+                   std::string::npos; },
+      120.0))
+      << ReadText(out + "-train.log");
+  ASSERT_TRUE(std::filesystem::exists(out + "/checkpoints/ckpt-000002.learner"));
+  EXPECT_EQ(core::CheckpointStore(out + "/checkpoints").Kept(), (std::vector<uint64_t>{1}));
+  const pid_t dead = doomed.Pid();
+  doomed.Signal(SIGKILL);
+  // Whoever runs the services (systemd, a person) starts a new learner.
+  services.StartLearner("learner-2.log");
+  const auto rc = train.Wait(180.0);
+  ASSERT_TRUE(rc.has_value()) << "the run did not finish";
+  ASSERT_EQ(*rc, 0) << ReadText(out + "-train.log");
+  const auto report = ReadJson(out + "/report.json");
+  ExpectEveryTransitionOnce(report);
+  ASSERT_EQ(report.value("resumes", nlohmann::json::array()).size(), 1U);
+  const auto& resumed = report["resumes"][0];
+  // The half-written checkpoint 2 has no manifest entry: the run went on from checkpoint 1.
+  EXPECT_EQ(resumed["from_checkpoint_seq"], 1);
+  EXPECT_EQ(resumed["identical"], true);
+  EXPECT_NE(resumed["reason"].get<std::string>().find("left the domain"), std::string::npos);
+  EXPECT_NE(ReadText(out + "-train.log").find(std::to_string(dead)), std::string::npos);
+  // Its 2 episodes of the ledger, plus 6 this session.
+  EXPECT_EQ(report["resumed"]["episodes_before"], 2);
+  EXPECT_EQ(report["resumed"]["episodes_this_session"], 6);
+}
+
+TEST(Recovery, RestartFailedRestartsAKilledLearnerAndTheRunContinues) {
+  const std::string out = FreshDir("recover-restart");
+  std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
+  ChildProcess train(TrainArgs({Bin("pursuit"), "train", kExperiment, "--restart-failed",
+                                "--domain", "192", "--out", out, "--set", "services.simulators=1",
+                                "--set", "services.slots=2"}),
+                     out + "-train.log");
+  ASSERT_TRUE(WaitUntil(
+      [&] { return std::filesystem::exists(out + "/checkpoints/ckpt-000001.ledger"); }, 120.0));
+  const pid_t learner = LearnerPidInLog(out + "/logs/learner.log");
+  ASSERT_GT(learner, 0);
+  ::kill(learner, SIGKILL);
+  const auto rc = train.Wait(180.0);
+  ASSERT_TRUE(rc.has_value()) << "the run did not finish";
+  ASSERT_EQ(*rc, 0) << ReadText(out + "-train.log");
+  const auto report = ReadJson(out + "/report.json");
+  ExpectEveryTransitionOnce(report);
+  ASSERT_EQ(report.value("restarted_services", nlohmann::json::array()).size(), 1U) << report.dump(1);
+  EXPECT_EQ(report["restarted_services"][0], "learner (exit -9)");
+  ASSERT_EQ(report.value("resumes", nlohmann::json::array()).size(), 1U);
+  EXPECT_GE(report["resumes"][0]["from_checkpoint_seq"].get<int>(), 1);
+}
+
+TEST(Recovery, KilledCoordinatorsRunIsResumedOnTheSameServices) {
+  const std::string out = FreshDir("recover-coordinator");
+  std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
+  AttachedServices services("193", out + "-logs");
+  services.StartLearner("learner.log");
+  ChildProcess train(TrainArgs({Bin("pursuit"), "train", kExperiment, "--attach", "--domain",
+                                "193", "--out", out}),
+                     out + "-train.log");
+  ASSERT_TRUE(WaitUntil(
+      [&] { return std::filesystem::exists(out + "/checkpoints/ckpt-000002.ledger"); }, 120.0));
+  train.Signal(SIGKILL);
+  ASSERT_TRUE(train.Wait(10.0).has_value());
+  ASSERT_FALSE(std::filesystem::exists(out + "/report.json"));
+  const auto r = RunCommand(Bin("pursuit") + " train --resume " + out +
+                            " --attach --domain 193 --log-level warn");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = ReadJson(out + "/report.json");
+  ExpectEveryTransitionOnce(report);
+  // The learner lived on with the dead coordinator's later transitions; the restore replaced
+  // them with the checkpoint's, and its weight versions went on above its own.
+  EXPECT_EQ(report["resumed"]["identical"], true);
+  EXPECT_GE(report["resumed"]["from_checkpoint_seq"].get<int>(), 2);
+}
+
+}  // namespace
+}  // namespace pursuit::testing
