@@ -50,16 +50,18 @@ msg::CheckpointReply CallLearner(CheckpointRequester& requester, const msg::Chec
           std::chrono::milliseconds(static_cast<int64_t>(wait_for_service_s * 1000.0)))) {
     throw std::runtime_error("no learner answers checkpoint requests on the domain");
   }
-  // A restore is idempotent and is sent again every 5 s (for up to 60 s) until a learner answers:
-  // just after a learner died DDS still matches its endpoints for the participant lease, so the
-  // service looks present, and a request written before the new learner's reader matched is
-  // never delivered to it (requests are volatile). A write is sent once and may take long (the
-  // learner first pays its replay debt).
+  // A restore is idempotent and is sent again every 2 s (for up to 60 s) until a learner answers:
+  // requests and replies are volatile, and matching is not symmetric in time. Just after a
+  // learner died DDS still matches its endpoints for the participant lease, so the service looks
+  // present while the new learner's reader is not matched yet; and our reply reader may know the
+  // learner's writer before that writer knows it, so the reply is lost (a restarted coordinator
+  // waited 5 s for its first one). A write is sent once and may take long (the learner first
+  // pays its replay debt).
   const bool restore = request.restore();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(restore ? 60 : 900);
   std::optional<msg::CheckpointReply> reply;
   while (!reply && std::chrono::steady_clock::now() < deadline) {
-    reply = requester.Call(request, std::chrono::seconds(restore ? 5 : 900), learner_gone);
+    reply = requester.Call(request, std::chrono::seconds(restore ? 2 : 900), learner_gone);
     if (!restore || (learner_gone && learner_gone())) break;
   }
   const std::string what = request.restore() ? "restore checkpoint from " : "checkpoint ";
