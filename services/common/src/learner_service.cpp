@@ -77,7 +77,7 @@ void LearnerService::OnExperience(msg::Experience&& e) {
     std::lock_guard<std::mutex> lock(seen_mutex_);
     const auto wfnn = Wfnn();
     for (const auto& t : e.transitions()) {
-      if (!seen_transitions_.emplace(t.episode_id(), t.attempt(), t.step()).second) {
+      if (!seen_transitions_.FirstTime(t.episode_id(), t.attempt(), t.step())) {
         ++duplicate_transitions_;
         continue;
       }
@@ -385,7 +385,7 @@ msg::CheckpointReply LearnerService::RestoreCheckpoint(const msg::CheckpointRequ
       wfnn_ = restored;
       // Counts restart with the restored buffer: the episodes committed after the checkpoint
       // run again with their ids and attempt numbers, and must not count as duplicates.
-      seen_transitions_.clear();
+      seen_transitions_.Clear();
       transitions_ = 0;
       updates_owed_ = 0.0;
       updates_ = restored->UpdateCount();

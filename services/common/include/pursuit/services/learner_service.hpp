@@ -13,20 +13,20 @@
 
 #include <atomic>
 #include <condition_variable>
-#include <thread>
 #include <map>
-#include <mutex>
-#include <tuple>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "pursuit/coord/transition_ledger.hpp"
 #include "pursuit/learn/policy.hpp"
-#include "pursuit/msg/controlPubSubTypes.h"
-#include "pursuit/msg/experiencePubSubTypes.h"
 #include "pursuit/learn/ppo_on_policy.hpp"
 #include "pursuit/learn/wfnn.hpp"
+#include "pursuit/msg/controlPubSubTypes.h"
+#include "pursuit/msg/experiencePubSubTypes.h"
 #include "pursuit/msg/learnerPubSubTypes.h"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/service.hpp"
@@ -86,8 +86,8 @@ class LearnerService final : public Service {
   std::atomic<uint64_t> transitions_{0};
   std::atomic<uint64_t> experience_batches_{0};
   std::atomic<uint64_t> duplicate_transitions_{0};
-  // (episode, attempt, step) of every transition received: a second copy is counted, not used.
-  std::set<std::tuple<uint64_t, uint32_t, uint32_t>> seen_transitions_;
+  // (episode, attempt, step) of the transitions received: a second copy is counted, not used.
+  coord::TransitionLedger seen_transitions_;
   std::mutex seen_mutex_;
   LearnerSection learning_;
   // The learning behaviour, shared by every env. Replaced only by a restore, which holds mutex_,
