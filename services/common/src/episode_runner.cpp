@@ -1,6 +1,9 @@
 #include "pursuit/services/episode_runner.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <set>
+#include <thread>
 #include <stdexcept>
 
 #include "pursuit/core/clock.hpp"
@@ -17,19 +20,43 @@ EpisodeRunner::EpisodeRunner(transport::Participant& participant, const PeerDire
     : peers_(peers),
       options_(std::move(options)),
       counters_{.max_policy_version = options_.version_floor},
-      commands_(participant, topics::kEpisodeCommand, Purpose::kControl),
-      observations_(participant, topics::kObservation, Purpose::kControl,
-                    [this](msg::Observation&& m) {
-                      if (running_ && m.actor() == options_.actor) events_.Push(std::move(m));
-                    }),
-      actions_(participant, topics::kAction, Purpose::kControl,
-               [this](msg::Action&& m) {
-                 if (running_) events_.Push(std::move(m));
-               }),
-      rewards_(participant, topics::kReward, Purpose::kControl,
-               [this](msg::Reward&& m) {
-                 if (running_) events_.Push(std::move(m));
-               }) {}
+      participant_(participant),
+      commands_(participant, topics::kEpisodeCommand, Purpose::kControl) {}
+
+struct EpisodeRunner::Readers {
+  transport::Reader<msg::ObservationPubSubType> observations;
+  transport::Reader<msg::ActionPubSubType> actions;
+  transport::Reader<msg::RewardPubSubType> rewards;
+};
+
+std::unique_ptr<EpisodeRunner::Readers> EpisodeRunner::OpenReaders(const RunHooks& hooks) {
+  auto readers = std::unique_ptr<Readers>(new Readers{
+      {participant_, topics::kObservation, Purpose::kControl,
+       [this, &hooks](msg::Observation&& m) {
+         if (!running_ || m.actor() != options_.actor) return;
+         if (hooks.on_observation) hooks.on_observation(m);
+         events_.Push(std::move(m));
+       }},
+      {participant_, topics::kAction, Purpose::kControl,
+       [this](msg::Action&& m) {
+         if (running_) events_.Push(std::move(m));
+       }},
+      {participant_, topics::kReward, Purpose::kControl,
+       [this](msg::Reward&& m) {
+         if (running_) events_.Push(std::move(m));
+       }}});
+  // Samples are volatile: a reader that is not matched yet would miss an episode's first ones.
+  const size_t simulators = peers_.Live("simulator").size();
+  const size_t perceptions = std::max<size_t>(1, peers_.Live("perception").size());
+  const double until = core::MonotonicSeconds() + 3.0;
+  while (core::MonotonicSeconds() < until &&
+         (static_cast<size_t>(readers->rewards.MatchedWriters()) < simulators ||
+          static_cast<size_t>(readers->observations.MatchedWriters()) < perceptions ||
+          readers->actions.MatchedWriters() < 1)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return readers;
+}
 
 void EpisodeRunner::RefreshSimulators(coord::EpisodeScheduler& scheduler) {
   std::set<std::string> live;
@@ -73,10 +100,11 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
                         const OnEpisode& on_episode, const std::atomic<bool>& stop,
                         const RunHooks& hooks) {
   auto log = core::Logger("runner");
-  // Samples are queued only while a run is on: an idle evaluator must not keep every sample of
-  // the training episodes on the domain (it did: 1.3 GB after 10 minutes of PPO).
+  // Samples are received and queued only while a run is on: an idle evaluator must not keep
+  // every sample of the training episodes on the domain (it did: 1.3 GB after 10 minutes of PPO).
   events_.Drain();
   running_ = true;
+  const std::unique_ptr<Readers> readers = OpenReaders(hooks);
   struct NotRunning {
     std::atomic<bool>& flag;
     ~NotRunning() { flag = false; }

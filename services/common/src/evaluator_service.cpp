@@ -25,11 +25,6 @@ EvaluatorService::EvaluatorService(transport::Participant& participant, Evaluato
       peers_(participant),
       runner_(participant, peers_, RunnerOptions{id_, options.lease_s, 0.0}),
       actions_out_(participant, topics::kAction, Purpose::kControl),
-      observation_reader_(participant, topics::kObservation, Purpose::kControl,
-                          [this](msg::Observation&& o) {
-                            if (!o.terminal() && o.actor() == id_)
-                              observations_in_.Push(std::move(o));
-                          }),
       status_(participant, ServiceIdentity{id_, "evaluator", 0}, [this] { return CountersNow(); }) {
   // Created last: requests may arrive as soon as it exists.
   replier_ = std::make_unique<
@@ -122,6 +117,15 @@ msg::EvalReport EvaluatorService::HandleProbe(const msg::ProbeRequest& request) 
   return report;
 }
 
+RunHooks EvaluatorService::ActingHooks() {
+  RunHooks hooks;
+  // Observations of our episodes are acted on by Run(), on the service's own thread.
+  hooks.on_observation = [this](const msg::Observation& o) {
+    if (!o.terminal()) observations_in_.Push(msg::Observation(o));
+  };
+  return hooks;
+}
+
 Counters EvaluatorService::CountersNow() const {
   return {{"requests", static_cast<double>(requests_.load())},
           {"episodes", static_cast<double>(episodes_.load())},
@@ -210,7 +214,7 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
           per_repeat[r].push_back(eval::ComputeHeadMetrics(trace));
           if (r == 0 && e == 0) first_trace = TraceToJson(trace);
         },
-        StopFlag());
+        StopFlag(), ActingHooks());
     report = Answer(eval::ToJson(eval::SummariseHead(per_repeat)), request, failed,
                     std::move(first_trace));
   } catch (const std::exception& e) {

@@ -76,7 +76,7 @@ msg::EvalReport EvaluatorService::HandleSnake(const msg::EvalRequest& request) {
           first_trace = SnakeTraceToJson(ep, images);
         }
       },
-      StopFlag());
+      StopFlag(), ActingHooks());
   return Answer(eval::ToJson(eval::SummariseSnake(per_repeat)), request, failed,
                 std::move(first_trace));
 }

@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <set>
 #include <string>
 #include <variant>
@@ -50,6 +51,9 @@ struct RunHooks {
   // none come): true ends the run; episodes still running are stopped (EpisodeCommand with
   // stop = true) and not reported.
   std::function<bool()> enough;
+  // Called on a DDS thread with every observation of the run's actor (keep it short): the
+  // evaluator acts on them.
+  std::function<void(const msg::Observation&)> on_observation;
 };
 
 class EpisodeRunner {
@@ -68,6 +72,11 @@ class EpisodeRunner {
 
  private:
   using Event = std::variant<msg::Observation, msg::Action, msg::Reward>;
+  struct Readers;
+  // The run's readers, created for the run only: between runs this process receives no sample
+  // of other runs' episodes (an idle evaluator used as much CPU as a simulator deserialising
+  // the training's samples). Waits (up to 3 s) until they match the writers on the domain.
+  std::unique_ptr<Readers> OpenReaders(const RunHooks& hooks);
   // Adds slots of new simulators and re-queues the episodes of simulators that went away.
   void RefreshSimulators(coord::EpisodeScheduler& scheduler);
   void Dispatch(const coord::Assignment& a, bool stop = false);
@@ -79,10 +88,8 @@ class EpisodeRunner {
   std::vector<coord::EpisodeKey> lost_attempts_;
   core::BlockingQueue<Event> events_;
   std::atomic<bool> running_{false};
+  transport::Participant& participant_;
   transport::Writer<msg::EpisodeCommandPubSubType> commands_;
-  transport::Reader<msg::ObservationPubSubType> observations_;
-  transport::Reader<msg::ActionPubSubType> actions_;
-  transport::Reader<msg::RewardPubSubType> rewards_;
 };
 
 }  // namespace pursuit::services

@@ -43,6 +43,8 @@ class EvaluatorService final : public Service {
   Counters CountersNow() const;
   // Snake scenarios (evaluator_snake.cpp); throws like Handle's body.
   msg::EvalReport HandleSnake(const msg::EvalRequest& request);
+  // Hooks that queue the observations of this evaluator's episodes for Run() to act on.
+  RunHooks ActingHooks();
   // The successful answer: `summary` plus the request's identity, the failed episode count and
   // the first episode's trace. Shared by the head and snake evaluations.
   static msg::EvalReport Answer(nlohmann::json summary, const msg::EvalRequest& request,
@@ -62,7 +64,6 @@ class EvaluatorService final : public Service {
   std::atomic<uint64_t> episodes_{0};
   std::atomic<uint64_t> actions_{0};
   transport::Writer<msg::ActionPubSubType> actions_out_;
-  transport::Reader<msg::ObservationPubSubType> observation_reader_;
   StatusPublisher status_;
   std::unique_ptr<transport::Replier<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>>
       replier_;
