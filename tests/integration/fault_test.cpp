@@ -38,8 +38,31 @@ struct Services {
   }
 };
 
+// Seconds since `start` when the train log first says `simulator` is gone (-1: never).
+double DetectedAfter(const std::string& train_log, std::chrono::system_clock::time_point start) {
+  std::ifstream in(train_log);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(" is gone; ") == std::string::npos) continue;
+    // "[hh:mm:ss.mmm] ..." in local time, like the signal's time below.
+    int h = 0, m = 0, sec = 0, ms = 0;
+    if (std::sscanf(line.c_str(), "[%d:%d:%d.%d]", &h, &m, &sec, &ms) != 4) continue;
+    const std::time_t t = std::chrono::system_clock::to_time_t(start);
+    std::tm local{};
+    ::localtime_r(&t, &local);
+    const double start_s = local.tm_hour * 3600.0 + local.tm_min * 60.0 + local.tm_sec +
+                           static_cast<double>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                   start.time_since_epoch())
+                                                   .count() %
+                                               1000) /
+                               1000.0;
+    return h * 3600.0 + m * 60.0 + sec + ms / 1000.0 - start_s;
+  }
+  return -1.0;
+}
+
 TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   const std::string out = FreshDir("fault-kill");
+  std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
   Services services("146", out + "-logs", 2);
   ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "146", "--out",
                       out, "--set", "train.episodes=8", "--set", "eval.scenarios=[]",
@@ -58,10 +81,14 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
     }
   }
   ASSERT_TRUE(running) << "the simulator never started an episode";
+  const auto killed_at = std::chrono::system_clock::now();
   services.processes[0].Signal(SIGKILL);
   const auto rc = train.Wait(120.0);
   ASSERT_TRUE(rc.has_value());
   ASSERT_EQ(*rc, 0);
+  const double detected = DetectedAfter(out + "-train.log", killed_at);
+  std::printf("killed simulator dropped after %.2f s\n", detected);
+  EXPECT_GT(detected, 0.0) << "the run never noticed the killed simulator";
   const auto report = ReadJson(out + "/report.json");
   const auto& t = report["transitions"];
   EXPECT_EQ(report["episodes"], 8);
@@ -70,28 +97,6 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   EXPECT_EQ(t["received_by_learners"], 8 * 900);
   EXPECT_EQ(t["duplicates_at_learners"], 0);
   EXPECT_GE(t["retried_attempts"], 1);  // the killed simulator's episodes ran again elsewhere
-}
-
-// Seconds since `start` when the train log first says `simulator` is gone (-1: never).
-double DetectedAfter(const std::string& train_log, std::chrono::system_clock::time_point start) {
-  std::ifstream in(train_log);
-  for (std::string line; std::getline(in, line);) {
-    if (line.find("is gone; episode") == std::string::npos) continue;
-    // "[hh:mm:ss.mmm] ..." in local time, like the signal's time below.
-    int h = 0, m = 0, sec = 0, ms = 0;
-    if (std::sscanf(line.c_str(), "[%d:%d:%d.%d]", &h, &m, &sec, &ms) != 4) continue;
-    const std::time_t t = std::chrono::system_clock::to_time_t(start);
-    std::tm local{};
-    ::localtime_r(&t, &local);
-    const double start_s = local.tm_hour * 3600.0 + local.tm_min * 60.0 + local.tm_sec +
-                           static_cast<double>(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                                   start.time_since_epoch())
-                                                   .count() %
-                                               1000) /
-                               1000.0;
-    return h * 3600.0 + m * 60.0 + sec + ms / 1000.0 - start_s;
-  }
-  return -1.0;
 }
 
 // A simulator stopped with SIGSTOP is hung, not dead: its heartbeats stop, so it is dropped and

@@ -69,9 +69,12 @@ void EpisodeRunner::RefreshSimulators(coord::EpisodeScheduler& scheduler) {
       ++it;
       continue;
     }
-    for (const auto& lost : scheduler.RemoveSimulator(*it)) {
-      core::Logger("runner")->warn("simulator {} is gone; episode {} attempt {} runs elsewhere",
-                                   *it, lost.spec.episode_id, lost.attempt);
+    const auto lost_here = scheduler.RemoveSimulator(*it);
+    core::Logger("runner")->warn("simulator {} is gone; {} episode(s) of it run elsewhere", *it,
+                                 lost_here.size());
+    for (const auto& lost : lost_here) {
+      core::Logger("runner")->info("episode {} attempt {} of {} runs again", lost.spec.episode_id,
+                                   lost.attempt, *it);
       lost_attempts_.push_back({lost.spec.episode_id, lost.attempt});
       ++counters_.retried;
     }

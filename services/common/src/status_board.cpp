@@ -99,7 +99,7 @@ std::vector<msg::ServiceStatus> PeerDirectory::Live(const std::string& kind) con
   const double now = core::MonotonicSeconds();
   std::vector<msg::ServiceStatus> out;
   for (const auto& [id, info] : peers_) {
-    if (!info.schema_ok || now - info.last_seen_s > transport::kLivelinessLeaseS * 2.0) continue;
+    if (!info.schema_ok || now - info.last_seen_s > kPeerSilenceS) continue;
     if (info.status.state() != "running") continue;
     if (!kind.empty() && info.status.kind() != kind) continue;
     out.push_back(info.status);
@@ -112,7 +112,7 @@ std::vector<PeerInfo> PeerDirectory::All() const {
   const double now = core::MonotonicSeconds();
   std::vector<PeerInfo> out;
   for (const auto& [id, info] : peers_) {
-    if (now - info.last_seen_s <= transport::kLivelinessLeaseS * 2.0) out.push_back(info);
+    if (now - info.last_seen_s <= kPeerSilenceS) out.push_back(info);
   }
   return out;
 }

@@ -54,6 +54,11 @@ class StatusPublisher {
   std::thread thread_;
 };
 
+// A peer silent for this long is gone: 6 heartbeats (every kHeartbeatPeriodS) missed. A peer
+// dropped by mistake (a stall under load) costs a re-run of its episodes and comes back with its
+// next heartbeat.
+inline constexpr double kPeerSilenceS = 1.5;
+
 struct PeerInfo {
   msg::ServiceStatus status;
   double last_seen_s = 0.0;
