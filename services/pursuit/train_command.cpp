@@ -1,8 +1,8 @@
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
-#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>

@@ -1,7 +1,8 @@
 // Recovery of a WFNN run (issue: training that survives) from a learner killed while it writes a
 // checkpoint, from a learner killed under `pursuit train --restart-failed`, and from a killed
 // coordinator. After each the run completes with every committed transition received exactly
-// once, and weight versions never go backwards. Domains 191-193.
+// once, and weight versions never go backwards; without --restart-failed the loss is a clear
+// error. Domains 191-194.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -157,6 +158,29 @@ TEST(Recovery, RestartFailedRestartsAKilledLearnerAndTheRunContinues) {
   EXPECT_EQ(report["restarted_services"][0], "learner (exit -9)");
   ASSERT_EQ(report.value("resumes", nlohmann::json::array()).size(), 1U);
   EXPECT_GE(report["resumes"][0]["from_checkpoint_seq"].get<int>(), 1);
+}
+
+TEST(Recovery, WithoutRestartFailedALostLearnerEndsTheRunWithTheResumeCommand) {
+  const std::string out = FreshDir("recover-no-restart");
+  ChildProcess train(TrainArgs({Bin("pursuit"), "train", kExperiment, "--domain", "194", "--out",
+                                out, "--set", "services.simulators=1", "--set", "services.slots=2"}),
+                     out + "-train.log");
+  ASSERT_TRUE(WaitUntil(
+      [&] { return std::filesystem::exists(out + "/checkpoints/ckpt-000001.ledger"); }, 120.0));
+  const pid_t learner = LearnerPidInLog(out + "/logs/learner.log");
+  ASSERT_GT(learner, 0);
+  ::kill(learner, SIGKILL);
+  const auto rc = train.Wait(120.0);
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 1);
+  const std::string log = ReadText(out + "-train.log");
+  EXPECT_NE(log.find("left the domain"), std::string::npos) << log;
+  EXPECT_NE(log.find("give --restart-failed to restart it; continue it with: pursuit train "
+                     "--resume " + out),
+            std::string::npos)
+      << log;
+  // What was recorded stays: the checkpoint the resume would start from.
+  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/MANIFEST.json"));
 }
 
 TEST(Recovery, KilledCoordinatorsRunIsResumedOnTheSameServices) {

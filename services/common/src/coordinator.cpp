@@ -364,18 +364,28 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
                           {"resumed", resumes},
                           {"wall_time_unix", static_cast<double>(std::time(nullptr))}};
   };
-  // A learner that leaves the domain ends this session of the run (LearnerLost below): its
-  // replay buffer is gone, so the run continues from the newest checkpoint.
+  // A learner that leaves the domain ends this session of a learning run (LearnerLost below):
+  // its replay buffer and weights are gone, so the run continues from the newest checkpoint. A
+  // learner counts as gone after kLearnerSilenceS without a heartbeat, longer than a peer's 1.5 s:
+  // under a sanitizer build and two tests at once a live learner's heartbeats paused that long,
+  // and a false loss costs a roll-back to the last checkpoint, not just a re-run of episodes. A
+  // behaviour that does not learn (tpm, ...) loses nothing with its host: its episodes stall
+  // until a learner is back or their leases re-run them.
+  constexpr double kLearnerSilenceS = 5.0;
   std::string lost_learner;
   double next_learner_check = 0.0;
+  std::map<std::string, double> learner_last_live;
+  for (const auto& l : learner_ids) learner_last_live[l] = core::MonotonicSeconds();
   const auto learner_lost = [&] {
     const double now = core::MonotonicSeconds();
-    if (!lost_learner.empty() || now < next_learner_check) return !lost_learner.empty();
+    if (!learning || !lost_learner.empty() || now < next_learner_check) return !lost_learner.empty();
     next_learner_check = now + 0.2;
-    std::set<std::string> live;
-    for (const auto& l : peers.Live("learner")) live.insert(l.service_id());
-    for (const auto& l : learner_ids) {
-      if (live.count(l) == 0) lost_learner = l;
+    for (const auto& l : peers.Live("learner")) {
+      auto it = learner_last_live.find(l.service_id());
+      if (it != learner_last_live.end()) it->second = now;
+    }
+    for (const auto& [l, last] : learner_last_live) {
+      if (now - last > kLearnerSilenceS) lost_learner = l;
     }
     return !lost_learner.empty();
   };
