@@ -38,6 +38,20 @@ struct Services {
   }
 };
 
+// Waits (up to about 30 s) until the simulator with `pid` on `domain` has stepped an episode.
+bool SimulatorSteps(const std::string& domain, pid_t pid) {
+  for (int i = 0; i < 100; ++i) {
+    const auto status =
+        RunCommand(Bin("pursuit") + " status --domain " + domain + " --json --wait 0.3");
+    const auto start = status.output.find('[');
+    if (start == std::string::npos) continue;
+    for (const auto& s : nlohmann::json::parse(status.output.substr(start))) {
+      if (s["pid"] == pid && s["counters"]["steps"].get<double>() > 0) return true;
+    }
+  }
+  return false;
+}
+
 // Seconds since `start` when the train log first says `simulator` is gone (-1: never).
 double DetectedAfter(const std::string& train_log, std::chrono::system_clock::time_point start) {
   std::ifstream in(train_log);
@@ -71,16 +85,7 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
                      out + "-train.log");
   // Once the first simulator runs episodes, kill it without warning.
   const pid_t victim = services.processes[0].Pid();
-  bool running = false;
-  for (int i = 0; i < 100 && !running; ++i) {
-    const auto status = RunCommand(Bin("pursuit") + " status --domain 146 --json --wait 0.3");
-    const auto start = status.output.find('[');
-    if (start == std::string::npos) continue;
-    for (const auto& s : nlohmann::json::parse(status.output.substr(start))) {
-      running = running || (s["pid"] == victim && s["counters"]["steps"].get<double>() > 0);
-    }
-  }
-  ASSERT_TRUE(running) << "the simulator never started an episode";
+  ASSERT_TRUE(SimulatorSteps("146", victim)) << "the simulator never started an episode";
   const auto killed_at = std::chrono::system_clock::now();
   services.processes[0].Signal(SIGKILL);
   const auto rc = train.Wait(120.0);
@@ -111,16 +116,7 @@ TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
                       "scenarios.head/swing.episode_s=60"},
                      out + "-train.log");
   const pid_t victim = services.processes[0].Pid();
-  bool running = false;
-  for (int i = 0; i < 100 && !running; ++i) {
-    const auto status = RunCommand(Bin("pursuit") + " status --domain 190 --json --wait 0.3");
-    const auto start = status.output.find('[');
-    if (start == std::string::npos) continue;
-    for (const auto& s : nlohmann::json::parse(status.output.substr(start))) {
-      running = running || (s["pid"] == victim && s["counters"]["steps"].get<double>() > 0);
-    }
-  }
-  ASSERT_TRUE(running) << "the simulator never started an episode";
+  ASSERT_TRUE(SimulatorSteps("190", victim)) << "the simulator never started an episode";
   const auto stopped_at = std::chrono::system_clock::now();
   services.processes[0].Signal(SIGSTOP);
   // Hung for 4 s: past the 2 s of heartbeats after which it is dropped, short of the 10 s

@@ -62,6 +62,26 @@ pid_t LearnerPidInLog(const std::string& log) {
   return static_cast<pid_t>(std::stol(text.substr(dash + 1, hosting - dash - 1)));
 }
 
+// A fresh run directory `name` and no train log of an earlier run (child logs are appended to,
+// and the tests read them).
+std::string FreshRun(const std::string& name) {
+  const std::string out = FreshDir(name);
+  std::filesystem::remove(out + "-train.log");
+  return out;
+}
+
+// Once the local run in `out` has written its first checkpoint, kills its learner with SIGKILL;
+// the learner's pid, or 0 if none was found.
+pid_t KillLearnerAfterFirstCheckpoint(const std::string& out) {
+  if (!WaitUntil([&] { return std::filesystem::exists(out + "/checkpoints/ckpt-000001.ledger"); },
+                 120.0)) {
+    return 0;
+  }
+  const pid_t learner = LearnerPidInLog(out + "/logs/learner.log");
+  if (learner > 0) ::kill(learner, SIGKILL);
+  return learner;
+}
+
 struct AttachedServices {
   std::vector<ChildProcess> processes;
   std::string domain;
@@ -101,8 +121,7 @@ void ExpectEveryTransitionOnce(const nlohmann::json& report) {
 }
 
 TEST(Recovery, LearnerKilledWhileWritingACheckpointCostsOnlyTheEpisodesSinceThePreviousOne) {
-  const std::string out = FreshDir("recover-learner");
-  std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
+  const std::string out = FreshRun("recover-learner");
   AttachedServices services("191", out + "-logs");
   ChildProcess& doomed = services.StartLearner("learner-1.log", "2:60");
   ChildProcess train(TrainArgs({Bin("pursuit"), "train", kExperiment, "--attach", "--domain",
@@ -138,17 +157,12 @@ TEST(Recovery, LearnerKilledWhileWritingACheckpointCostsOnlyTheEpisodesSinceTheP
 }
 
 TEST(Recovery, RestartFailedRestartsAKilledLearnerAndTheRunContinues) {
-  const std::string out = FreshDir("recover-restart");
-  std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
+  const std::string out = FreshRun("recover-restart");
   ChildProcess train(TrainArgs({Bin("pursuit"), "train", kExperiment, "--restart-failed",
                                 "--domain", "192", "--out", out, "--set", "services.simulators=1",
                                 "--set", "services.slots=2"}),
                      out + "-train.log");
-  ASSERT_TRUE(WaitUntil(
-      [&] { return std::filesystem::exists(out + "/checkpoints/ckpt-000001.ledger"); }, 120.0));
-  const pid_t learner = LearnerPidInLog(out + "/logs/learner.log");
-  ASSERT_GT(learner, 0);
-  ::kill(learner, SIGKILL);
+  ASSERT_GT(KillLearnerAfterFirstCheckpoint(out), 0) << ReadText(out + "-train.log");
   const auto rc = train.Wait(180.0);
   ASSERT_TRUE(rc.has_value()) << "the run did not finish";
   ASSERT_EQ(*rc, 0) << ReadText(out + "-train.log");
@@ -161,15 +175,11 @@ TEST(Recovery, RestartFailedRestartsAKilledLearnerAndTheRunContinues) {
 }
 
 TEST(Recovery, WithoutRestartFailedALostLearnerEndsTheRunWithTheResumeCommand) {
-  const std::string out = FreshDir("recover-no-restart");
+  const std::string out = FreshRun("recover-no-restart");
   ChildProcess train(TrainArgs({Bin("pursuit"), "train", kExperiment, "--domain", "194", "--out",
                                 out, "--set", "services.simulators=1", "--set", "services.slots=2"}),
                      out + "-train.log");
-  ASSERT_TRUE(WaitUntil(
-      [&] { return std::filesystem::exists(out + "/checkpoints/ckpt-000001.ledger"); }, 120.0));
-  const pid_t learner = LearnerPidInLog(out + "/logs/learner.log");
-  ASSERT_GT(learner, 0);
-  ::kill(learner, SIGKILL);
+  ASSERT_GT(KillLearnerAfterFirstCheckpoint(out), 0) << ReadText(out + "-train.log");
   const auto rc = train.Wait(120.0);
   ASSERT_TRUE(rc.has_value());
   EXPECT_EQ(*rc, 1);
@@ -184,8 +194,7 @@ TEST(Recovery, WithoutRestartFailedALostLearnerEndsTheRunWithTheResumeCommand) {
 }
 
 TEST(Recovery, KilledCoordinatorsRunIsResumedOnTheSameServices) {
-  const std::string out = FreshDir("recover-coordinator");
-  std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
+  const std::string out = FreshRun("recover-coordinator");
   AttachedServices services("193", out + "-logs");
   services.StartLearner("learner.log");
   ChildProcess train(TrainArgs({Bin("pursuit"), "train", kExperiment, "--attach", "--domain",
