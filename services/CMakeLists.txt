@@ -7,6 +7,7 @@ add_library(pursuit_services STATIC
   common/src/episode_runner.cpp
   common/src/evaluator_service.cpp
   common/src/experiment.cpp
+  common/src/head_probe.cpp
   common/src/head_trace.cpp
   common/src/learner_service.cpp
   common/src/main_support.cpp

@@ -22,3 +22,9 @@ target_link_libraries(pursuit_checkpoint_store_bench PRIVATE pursuit::core CLI11
 add_executable(pursuit_wfnn_checkpoint_bench wfnn_checkpoint_bench.cpp)
 target_link_libraries(pursuit_wfnn_checkpoint_bench PRIVATE pursuit::learn pursuit::core
   CLI11::CLI11 pursuit::warnings)
+
+# WFNN on the active head in-process, replay in-line: deterministic per seed, for comparing
+# learner settings (lag, steps until lag within one control period).
+add_executable(pursuit_wfnn_head_study wfnn_head_study.cpp)
+target_link_libraries(pursuit_wfnn_head_study PRIVATE pursuit::services CLI11::CLI11
+  pursuit::warnings)

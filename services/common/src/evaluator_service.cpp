@@ -1,15 +1,16 @@
 #include "pursuit/services/evaluator_service.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/core/seeding.hpp"
-#include "pursuit/eval/probe.hpp"
 #include "pursuit/eval/summary.hpp"
 #include "pursuit/learn/policy_registry.hpp"
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
+#include "pursuit/services/head_probe.hpp"
 #include "pursuit/services/head_trace.hpp"
 #include "pursuit/services/snake_scenario.hpp"
 #include "pursuit/services/topics.hpp"
@@ -43,71 +44,20 @@ EvaluatorService::~EvaluatorService() {
   replier_.reset();
 }
 
-const std::vector<std::string>& KnownProbes() {
-  static const std::vector<std::string> kProbes{"joint-position", "target-position"};
-  return kProbes;
-}
-
 msg::EvalReport EvaluatorService::HandleProbe(const msg::ProbeRequest& request) {
   msg::EvalReport report;
   try {
-    const bool joint = request.probe() == "joint-position";
-    if (!joint && request.probe() != "target-position") {
+    if (std::find(KnownProbes().begin(), KnownProbes().end(), request.probe()) ==
+        KnownProbes().end()) {  // before loading the policy: the name is the likelier mistake
       throw core::UsageError("unknown probe '" + request.probe() +
                              "'; known probes: " + core::JoinNames(KnownProbes()));
     }
-    // The models are those of the swing scenario: its pendulum, camera and control rate.
     const sim::HeadScenarioConfig scenario =
         BuildHeadScenario("head/swing", request.scenario_yaml(), "scenario overrides");
-    const learn::PolicyOptions options = HeadPolicyOptions(scenario);
-    auto policy = learn::LoadPolicy(request.policy(), options, learn::kHeadObservationSize, 1);
-    auto tpm = learn::MakePolicy("tpm", options);
-    const double dt = 1.0 / scenario.control_hz;
-    const double f = options.head.focal_px;
-    constexpr int kPoints = 41;
-    std::vector<double> x;
-    std::vector<double> response;
-    std::vector<double> pendulum;
-    std::vector<double> static_model;
-    learn::Matrix obs = learn::Matrix::Zero(kPoints, learn::kHeadObservationSize);
-    for (int i = 0; i < kPoints; ++i) {
-      const double u = -1.0 + 2.0 * i / (kPoints - 1);
-      obs(i, 4) = 1.0;  // the target is visible
-      double bearing = 0.0;
-      if (joint) {
-        bearing = u * 0.5;  // joint angle, rad: the camera looks straight at the target
-        obs(i, 0) = bearing;
-        x.push_back(bearing);
-      } else {
-        const double px = u * 60.0;  // target pixel error, camera at rest at 0
-        obs(i, 2) = px;
-        bearing = std::atan(px / f);
-        x.push_back(px);
-      }
-      pendulum.push_back(eval::PendulumJointAcceleration(bearing, scenario.pendulum.length_m,
-                                                         scenario.pendulum.distance_m));
-    }
-    const learn::Matrix a = policy->Act(obs);
-    const learn::Matrix a_tpm = tpm->Act(obs);
-    for (int i = 0; i < kPoints; ++i) {
-      response.push_back(a(i, 0) / dt);  // initial joint velocity is zero
-      static_model.push_back(joint ? 0.0 : a_tpm(i, 0) / dt);
-    }
-    const eval::ProbeFit fit = eval::FitProbe(response, pendulum, static_model);
-    const auto num = [](double v) {
-      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-    };
-    nlohmann::json result = {{"probe", request.probe()},
-                             {"policy", request.policy()},
-                             {"x", x},
-                             {"x_label", joint ? "joint angle (rad)" : "target position (px)"},
-                             {"acceleration", response},
-                             {"pendulum", pendulum},
-                             {"static", static_model},
-                             {"r_pendulum", num(fit.r_pendulum)},
-                             {"rmse_pendulum", num(fit.rmse_pendulum)},
-                             {"r_static", num(fit.r_static)},
-                             {"rmse_static", num(fit.rmse_static)}};
+    auto policy = learn::LoadPolicy(request.policy(), HeadPolicyOptions(scenario),
+                                    learn::kHeadObservationSize, 1);
+    nlohmann::json result = RunHeadProbe(*policy, request.probe(), scenario);
+    result["policy"] = request.policy();
     report.status(0);
     report.result_json(result.dump());
   } catch (const std::exception& e) {
