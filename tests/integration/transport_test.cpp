@@ -69,6 +69,12 @@ TEST(Transport, RepliesReachOnlyTheirRequester) {
   EvalRequester bob(client, "test/eval", "bob");
   ASSERT_TRUE(alice.WaitForService(std::chrono::seconds(5)));
   ASSERT_TRUE(bob.WaitForService(std::chrono::seconds(5)));
+  // Both reply readers matched on the replier's side too (one failed run under load lacked it).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (replier.MatchedRequesters() < 2 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(replier.MatchedRequesters(), 2);
   msg::EvalRequest ra;
   ra.policy("tpm");
   ra.episodes(3);

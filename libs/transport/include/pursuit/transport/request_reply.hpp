@@ -109,6 +109,11 @@ class Replier {
                 [this](Request&& request) { queue_.Push(std::move(request)); }),
         worker_([this] { Work(); }) {}
 
+  // Requesters whose reply readers this replier's writer has matched. Discovery is not
+  // symmetric in time: a requester may see the replier before the replier sees it, and a reply
+  // sent before then is lost (replies are volatile).
+  int MatchedRequesters() const { return writer_.MatchedReaders(); }
+
   ~Replier() {
     stop_ = true;
     worker_.join();
