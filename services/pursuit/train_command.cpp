@@ -160,7 +160,9 @@ int RunTrain(TrainArgs& args) {
                                     local_services->Size(), domain, out);
     }
     transport::Participant participant({domain, "pursuit-coordinator"});
-    services::CoordinatorOptions options{args.flags.id, true, point};
+    services::CoordinatorOptions options;
+    options.service_id = args.flags.id;
+    options.resume = point;
     if (local_services) {
       options.restarted_services = [&local_services] { return local_services->Restarts(); };
     }

@@ -92,6 +92,14 @@ TEST(CliBadInput, BehaviourOfTheOtherRobotIsRefused) {
   EXPECT_NE(r.output.find("ppo acts in the snake scenarios only"), std::string::npos) << r.output;
 }
 
+TEST(CliBadInput, EvalEveryNeedsAWfnnRun) {
+  const auto r = Train(SourceDir() + "/deploy/experiments/head-tpm.yaml", "--set eval.every=4");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("eval.every: evaluating during training needs checkpoints"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(CliBadInput, BadOverrideIsRejected) {
   const auto r = Train(SourceDir() + "/deploy/experiments/head-tpm.yaml",
                        "--set scenarios.head/swing.pendulum.length_m=-1");

@@ -48,6 +48,46 @@ TEST(CliTrain, FiveServicesCompleteAnExperimentWithEveryTransitionAccountedFor) 
   }
 }
 
+TEST(CliTrain, EvalEveryEvaluatesTheCheckpointDuringTrainingAndRecordsTheCurve) {
+  const std::string out = FreshDir("train-eval-every");
+  const auto r = RunCommand(Bin("pursuit") + " train " + SourceDir() +
+                            "/deploy/experiments/head-swing-wfnn.yaml --out " + out +
+                            " --domain 195 --set train.episodes=8 --set eval.every=4"
+                            " --set eval.episodes=2 --set 'eval.policies=[wfnn]'"
+                            " --set 'eval.scenarios=[head/swing]'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = ReadJson(out + "/report.json");
+  const auto& c = report["eval_curve"];
+  EXPECT_EQ(c["every_episodes"], 4);
+  EXPECT_EQ(c["scenario"], "head/swing");
+  EXPECT_NEAR(c["control_period_s"].get<double>(), 1.0 / 15.0, 1e-12);
+  // After 4 episodes (a pause and a checkpoint mid-run) and after the last one; 90 steps each.
+  ASSERT_EQ(c["points"].size(), 2U) << c.dump(2);
+  double previous_s = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    const auto& p = c["points"][i];
+    EXPECT_EQ(p["episodes"], 4 * (i + 1));
+    EXPECT_EQ(p["env_steps"], 360 * (i + 1));
+    ASSERT_TRUE(p.contains("result")) << p.dump(2);
+    EXPECT_EQ(p["result"]["scenario"], "head/swing");
+    EXPECT_EQ(p["result"]["episodes"], 2);
+    EXPECT_TRUE(p["result"]["lag_s"].is_number());
+    // Training time leaves the evaluation pauses out, and grows from point to point.
+    EXPECT_GT(p["train_s"].get<double>(), previous_s);
+    EXPECT_LE(p["train_s"].get<double>(), report["train_s"].get<double>() + 1e-9);
+    previous_s = p["train_s"].get<double>();
+  }
+  const auto& first = c["first_lag_within_one_period"];
+  if (!first.is_null()) {
+    EXPECT_TRUE(first["env_steps"] == 360 || first["env_steps"] == 720) << first.dump();
+  }
+  EXPECT_EQ(report["checkpoints"]["written"][0]["episodes_done"], 4);
+  EXPECT_TRUE(std::filesystem::exists(out + "/eval_curve.png"));
+  EXPECT_NE(ReadText(out + "/report.md").find("Evaluation during training"), std::string::npos);
+  // The curve's last point and the final evaluation run the same checkpoint on the same seeds.
+  EXPECT_EQ(c["points"][1]["result"]["lag_s"], report["eval"]["head/swing"]["lag_s"]);
+}
+
 TEST(CliEval, JsonAnswerHasTheHeadMetrics) {
   const std::string out = FreshDir("eval") + "/answer.json";
   const auto r = RunCommand(Bin("pursuit") +

@@ -36,13 +36,6 @@ std::vector<std::string> TrainArgs(std::vector<std::string> head) {
   return head;
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 template <typename Pred>
 bool WaitUntil(Pred pred, double seconds) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);

@@ -26,13 +26,6 @@ const std::string kExperiment = SourceDir() + "/deploy/experiments/head-static-w
 const std::string kShort =
     " --log-level warn --set eval.scenarios=[] --set services.simulators=1 --set services.slots=2";
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::vector<std::string> Lines(const std::string& path) {
   std::vector<std::string> lines;
   std::ifstream in(path);
@@ -70,14 +63,14 @@ TEST(Resume, RestoresTheCheckpointBitForBitAndRunsOnlyTheMissingEpisodes) {
   EXPECT_EQ(first["checkpoint"]["seq"], 2);
   const std::string saved_path = out + "/checkpoints/ckpt-000002.learner";
   EXPECT_EQ(first["checkpoint"]["path"], saved_path);
-  const std::string saved = ReadBytes(saved_path);
+  const std::string saved = ReadText(saved_path);
   ASSERT_FALSE(saved.empty());
   EXPECT_EQ(first["checkpoint"]["sha256"], core::Sha256Hex(saved));
   // `latest` is the newest learner file, which eval and probe read.
   EXPECT_EQ(std::filesystem::read_symlink(out + "/checkpoints/latest").string(),
             "ckpt-000002.learner");
   EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/ckpt-000002.ledger"));
-  const auto ledger = nlohmann::json::parse(ReadBytes(out + "/checkpoints/ckpt-000002.ledger"));
+  const auto ledger = nlohmann::json::parse(ReadText(out + "/checkpoints/ckpt-000002.ledger"));
   EXPECT_EQ(ledger["episodes_done"], 8);
   EXPECT_EQ(ledger["next_episode_id"], 8);
   EXPECT_EQ(ledger["env_steps"], first["env_steps"]);
@@ -120,7 +113,7 @@ TEST(Resume, CorruptedNewestCheckpointFallsBackToThePreviousOne) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto first = ReadJson(out + "/report.json");
   ASSERT_EQ(first["checkpoint"]["seq"], 2);
-  const std::string older = ReadBytes(out + "/checkpoints/ckpt-000001.learner");
+  const std::string older = ReadText(out + "/checkpoints/ckpt-000001.learner");
   {  // flip one byte in the middle of the newest learner file
     std::fstream f(out + "/checkpoints/ckpt-000002.learner",
                    std::ios::in | std::ios::out | std::ios::binary);
@@ -162,17 +155,17 @@ TEST(Resume, SigintWritesALastCheckpointThatAResumeContinues) {
   for (int i = 0; i < 600 && Lines(out + "/metrics.csv").size() < 3; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  ASSERT_GE(Lines(out + "/metrics.csv").size(), 3u) << ReadBytes(out + "-train.log");
+  ASSERT_GE(Lines(out + "/metrics.csv").size(), 3u) << ReadText(out + "-train.log");
   train.Signal(SIGINT);
   const auto rc = train.Wait(120.0);
   ASSERT_TRUE(rc.has_value());
-  EXPECT_EQ(*rc, 130) << ReadBytes(out + "-train.log");
+  EXPECT_EQ(*rc, 130) << ReadText(out + "-train.log");
   const auto stopped = ReadJson(out + "/report.json");
   ASSERT_TRUE(stopped.contains("checkpoint")) << stopped.dump(2);
   const uint64_t done = stopped["episodes"];
   EXPECT_GE(done, 8u);
   EXPECT_LT(done, 400u);
-  const auto ledger = nlohmann::json::parse(ReadBytes(out + "/checkpoints/ckpt-000001.ledger"));
+  const auto ledger = nlohmann::json::parse(ReadText(out + "/checkpoints/ckpt-000001.ledger"));
   EXPECT_EQ(ledger["episodes_done"], done);  // nothing committed is lost
   EXPECT_EQ(ledger["env_steps"], stopped["env_steps"]);
   EXPECT_EQ(stopped["checkpoint"]["replay_transitions"], stopped["env_steps"]);

@@ -1,6 +1,6 @@
 #pragma once
 // Helpers for tests that run Pursuit's real binaries: run a command and capture its output and
-// exit code, and read JSON files.
+// exit code, and read text and JSON files.
 
 #include <sys/wait.h>
 
@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 namespace pursuit::testing {
@@ -35,6 +36,14 @@ inline CommandResult RunCommand(const std::string& command) {
 inline nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
+}
+
+// The whole file, byte for byte ("" when it cannot be read).
+inline std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 inline std::string FreshDir(const std::string& name) {

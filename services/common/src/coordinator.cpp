@@ -23,7 +23,9 @@
 #include "pursuit/msg/learnerPubSubTypes.h"
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/episode_runner.hpp"
+#include "pursuit/services/experiment.hpp"
 #include "pursuit/services/report.hpp"
+#include "pursuit/services/snake_scenario.hpp"
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/services/topics.hpp"
 #include "pursuit/transport/request_reply.hpp"
@@ -78,6 +80,32 @@ nlohmann::json CheckpointJson(const msg::CheckpointReply& reply) {
           {"replay_updates", reply.updates()},
           {"replay_transitions", reply.transitions()},
           {"policy_version", reply.version()}};
+}
+
+// report.json's eval_curve: the points of eval.every, and for a head scenario the first point
+// whose lag is within one control period (seed 000's "pursues with no lag"; null if none was).
+nlohmann::json EvalCurveJson(const Experiment& experiment, const nlohmann::json& points,
+                             double paused_s) {
+  nlohmann::json curve = {{"every_episodes", experiment.eval.every},
+                          {"scenario", experiment.train.scenario},
+                          {"points", points},
+                          {"paused_s", paused_s}};
+  if (IsSnakeScenario(experiment.train.scenario)) return curve;
+  const auto scenario = BuildHeadScenario(
+      experiment.train.scenario, ScenarioOverrides(experiment, experiment.train.scenario), "run");
+  if (scenario.target != sim::HeadTargetKind::kSwing) return curve;  // lag: of a moving target
+  const double period = 1.0 / scenario.control_hz;
+  curve["control_period_s"] = period;
+  curve["first_lag_within_one_period"] = nullptr;
+  for (const auto& p : points) {
+    const auto lag = p.contains("result") ? p["result"].value("lag_s", nlohmann::json()) : nullptr;
+    if (lag.is_number() && lag.get<double>() <= period) {
+      curve["first_lag_within_one_period"] = {
+          {"episodes", p["episodes"]}, {"env_steps", p["env_steps"]}, {"train_s", p["train_s"]}};
+      break;
+    }
+  }
+  return curve;
 }
 
 constexpr int kLedgerFormat = 1;
@@ -431,9 +459,10 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       published += end - start;
     }
   };
+  double paused_s = 0.0;  // in evaluations during training (eval.every), left out of train_s
   const auto progress = [&](long done) {
     if (!options.progress) return;
-    const double elapsed = wall.Seconds();
+    const double elapsed = wall.Seconds() - paused_s;
     std::ostringstream suffix;
     suffix.precision(3);
     const double steps = static_cast<double>(streaming ? streamed_steps : env_steps);
@@ -482,56 +511,103 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   }
   hooks.enough = [&] { return (streaming && streamed_steps >= step_budget) || learner_lost(); };
 
-  runner.Run(
-      specs,
-      [&](coord::CompletedEpisode&& ep) {
-        ++episodes_done;
-        if (!ep.failed) {
-          if (!streaming) publish(ep.transitions);
-          env_steps += ep.transitions.size();
-          returns[ep.key.episode_id] = ep.total_reward;
-          batch_reward += ep.total_reward;
-          reward_sum += ep.total_reward;
-          last_100.emplace_back(ep.total_reward, static_cast<double>(ep.transitions.size()));
-          if (last_100.size() > 100) last_100.pop_front();
-        }
-        if (streaming) return;  // rows and progress follow the PPO batches
-        if (ep.failed) {
-          failed_ids.push_back(ep.key.episode_id);
-        } else {
-          lengths[ep.key.episode_id] = ep.transitions.size();
-        }
-        ++batch_episodes;
-        const double elapsed = wall.Seconds();
-        if (batch_episodes == experiment.train.episodes_per_batch ||
-            episodes_done == static_cast<uint64_t>(episode_count)) {
-          const double mean = batch_reward / batch_episodes;
-          const std::vector<double> row{
-              static_cast<double>(iteration), static_cast<double>(episodes_done),
-              static_cast<double>(env_steps), mean,
-              static_cast<double>(env_steps - env_steps_before) / elapsed,
-              train_s_before + elapsed};
-          run.AppendMetrics(columns, row);
-          curve.push_back(row);
-          ++iteration;
-          batch_reward = 0.0;
-          batch_episodes = 0;
-        }
-        progress(static_cast<long>(episodes_done));
-        const int every = experiment.train.checkpoint_every;
-        if (checkpointer && every > 0 && episodes_done % static_cast<uint64_t>(every) == 0 &&
-            episodes_done < static_cast<uint64_t>(episode_count) && !stop && !learner_lost()) {
-          try {
-            write_checkpoint(15.0);
-          } catch (const std::exception& e) {  // the run goes on; the next one may succeed
-            ++checkpoint_failures;
-            log->warn("periodic checkpoint after {} episodes not written: {}", episodes_done,
-                      e.what());
-          }
-        }
-      },
-      stop, hooks);
-  const double train_s = wall.Seconds();
+  const auto on_episode = [&](coord::CompletedEpisode&& ep) {
+    ++episodes_done;
+    if (!ep.failed) {
+      if (!streaming) publish(ep.transitions);
+      env_steps += ep.transitions.size();
+      returns[ep.key.episode_id] = ep.total_reward;
+      batch_reward += ep.total_reward;
+      reward_sum += ep.total_reward;
+      last_100.emplace_back(ep.total_reward, static_cast<double>(ep.transitions.size()));
+      if (last_100.size() > 100) last_100.pop_front();
+    }
+    if (streaming) return;  // rows and progress follow the PPO batches
+    if (ep.failed) {
+      failed_ids.push_back(ep.key.episode_id);
+    } else {
+      lengths[ep.key.episode_id] = ep.transitions.size();
+    }
+    ++batch_episodes;
+    const double elapsed = wall.Seconds() - paused_s;
+    if (batch_episodes == experiment.train.episodes_per_batch ||
+        episodes_done == static_cast<uint64_t>(episode_count)) {
+      const double mean = batch_reward / batch_episodes;
+      const std::vector<double> row{static_cast<double>(iteration),
+                                    static_cast<double>(episodes_done),
+                                    static_cast<double>(env_steps),
+                                    mean,
+                                    static_cast<double>(env_steps - env_steps_before) / elapsed,
+                                    train_s_before + elapsed};
+      run.AppendMetrics(columns, row);
+      curve.push_back(row);
+      ++iteration;
+      batch_reward = 0.0;
+      batch_episodes = 0;
+    }
+    progress(static_cast<long>(episodes_done));
+    const int every = experiment.train.checkpoint_every;
+    if (checkpointer && every > 0 && episodes_done % static_cast<uint64_t>(every) == 0 &&
+        episodes_done < static_cast<uint64_t>(episode_count) && !stop && !learner_lost()) {
+      try {
+        write_checkpoint(15.0);
+      } catch (const std::exception& e) {  // the run goes on; the next one may succeed
+        ++checkpoint_failures;
+        log->warn("periodic checkpoint after {} episodes not written: {}", episodes_done, e.what());
+      }
+    }
+  };
+
+  // eval.every: the evaluator runs the newest checkpoint, frozen, on the training scenario after
+  // every N episodes. The run pauses for it (no episode in flight, so none competes for slots or
+  // outlives its lease), and train_s at each point leaves the pauses out.
+  nlohmann::json eval_points = nlohmann::json::array();
+  const auto evaluate_checkpoint = [&](const std::string& checkpoint_path) {
+    const core::Stopwatch pause;
+    nlohmann::json point = {{"episodes", episodes_done},
+                            {"env_steps", env_steps},
+                            {"train_s", train_s_before + wall.Seconds() - paused_s}};
+    try {
+      nlohmann::json result =
+          RequestEvaluation(participant, id + "-curve", checkpoint_path, experiment.train.scenario,
+                            ScenarioOverrides(experiment, experiment.train.scenario),
+                            static_cast<uint32_t>(experiment.eval.episodes), 1,
+                            core::Mix64(experiment.seed + 1), 600.0);
+      result.erase("trace");
+      point["result"] = result;
+      log->info("evaluation after {} episodes ({} steps): lag {} s, success {}", episodes_done,
+                env_steps, result.value("lag_s", nlohmann::json()).dump(),
+                result.value("success_mean", nlohmann::json()).dump());
+    } catch (const std::exception& e) {  // the run goes on; the point records why it is empty
+      log->warn("evaluation after {} episodes failed: {}", episodes_done, e.what());
+      point["error"] = e.what();
+    }
+    eval_points.push_back(point);
+    paused_s += pause.Seconds();
+  };
+  const int eval_every = experiment.eval.every;
+  size_t begin = 0;
+  for (;;) {
+    size_t end = specs.size();
+    if (eval_every >
+        0) {  // up to the next multiple of eval.every episodes (a resume may be mid-way)
+      const auto every = static_cast<uint64_t>(eval_every);
+      end = std::min<size_t>(end, begin + static_cast<size_t>(every - episodes_done % every));
+    }
+    runner.Run(std::vector<coord::EpisodeSpec>(specs.begin() + static_cast<long>(begin),
+                                               specs.begin() + static_cast<long>(end)),
+               on_episode, stop, hooks);
+    begin = end;
+    if (begin >= specs.size() || stop || learner_lost()) break;
+    try {
+      evaluate_checkpoint(write_checkpoint(15.0).path());
+    } catch (const std::exception& e) {  // as a periodic checkpoint: the run goes on
+      ++checkpoint_failures;
+      log->warn("checkpoint for the evaluation after {} episodes not written: {}", episodes_done,
+                e.what());
+    }
+  }
+  const double train_s = wall.Seconds() - paused_s;
   if (learner_lost() && !stop) {
     const auto& c = runner.Counters();
     throw LearnerLost("learner " + lost_learner + " left the domain after " +
@@ -607,8 +683,10 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       log->error("no checkpoint written at the stop: {}", e.what());
       report["checkpoint_error"] = e.what();
     }
-    report["train_s"] = train_s_before + wall.Seconds();  // training ends when the debt is paid
+    if (eval_every > 0 && !checkpoint.empty() && !stop) evaluate_checkpoint(checkpoint);
+    report["train_s"] = train_s_before + wall.Seconds() - paused_s;  // ends when the debt is paid
   }
+  if (eval_every > 0) report["eval_curve"] = EvalCurveJson(experiment, eval_points, paused_s);
   if (learning) {
     report["checkpoints"] = {{"every_episodes", experiment.train.checkpoint_every},
                              {"written", checkpoints_written},

@@ -260,13 +260,19 @@ Experiment LoadExperiment(const std::string& file, const std::vector<std::string
       train.GetInt("checkpoint_every", e.train.checkpoint_every, 0, 10000000);
 
   const auto eval = root.Child("eval");
-  eval.RejectUnknownKeys({"scenarios", "policies", "episodes", "repeats"});
+  eval.RejectUnknownKeys({"scenarios", "policies", "episodes", "repeats", "every"});
   e.eval.scenarios = eval.GetStringList("scenarios", e.eval.scenarios);
   for (const auto& s : e.eval.scenarios) CheckScenarioName(eval, "scenarios", s);
   e.eval.policies = eval.GetStringList("policies", {e.train.behaviour});
   for (const auto& p : e.eval.policies) CheckPolicyName(eval, "policies", p);
   e.eval.episodes = eval.GetInt("episodes", e.eval.episodes, 1, 1000000);
   e.eval.repeats = eval.GetInt("repeats", e.eval.repeats, 1, 1000);
+  e.eval.every = eval.GetInt("every", e.eval.every, 0, 1000000);
+  if (e.eval.every > 0 && e.train.behaviour != "wfnn") {
+    eval.Problems().Add(eval.Where("every") + ": evaluating during training needs checkpoints " +
+                        "mid-run, which wfnn runs write; this run trains " + e.train.behaviour +
+                        " (use 0)");
+  }
 
   const auto services = root.Child("services");
   services.RejectUnknownKeys({"simulators", "slots", "lease_s", "wait_for_services_s"});

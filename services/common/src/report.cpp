@@ -1,5 +1,6 @@
 #include "pursuit/services/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -107,6 +108,43 @@ std::string FormatEvalTable(const nlohmann::json& eval_by_policy) {
   return os.str();
 }
 
+namespace {
+// eval.every's points: the lag (head scenarios) or success rate after each N episodes, plotted
+// against environment steps, and when the lag first came within one control period.
+void WriteEvalCurve(coord::RunDirectory& run, const nlohmann::json& c, std::ostringstream& md) {
+  std::vector<double> steps;
+  std::vector<double> lag;
+  std::vector<double> success;
+  for (const auto& p : c["points"]) {
+    if (!p.contains("result")) continue;
+    const auto& r = p["result"];
+    steps.push_back(p["env_steps"].get<double>());
+    lag.push_back(r.value("lag_s", nlohmann::json()).is_number() ? r["lag_s"].get<double>() : NAN);
+    success.push_back(r.value("success_mean", nlohmann::json()).is_number()
+                          ? r["success_mean"].get<double>()
+                          : NAN);
+  }
+  md << "## Evaluation during training (every " << c.value("every_episodes", 0) << " episodes, "
+     << c.value("scenario", "") << ")\n\n";
+  if (c.contains("first_lag_within_one_period")) {
+    const auto& f = c["first_lag_within_one_period"];
+    md << "- lag within one control period (" << Num(c["control_period_s"]) << " s): "
+       << (f.is_null() ? std::string("not reached")
+                       : "after " + Num(f["env_steps"]) + " steps, " + Num(f["train_s"]) +
+                             " s of training")
+       << "\n\n";
+  }
+  if (steps.empty()) return;
+  // Lag where the target moves (head/swing); success where it does not (lag is null there).
+  const bool head = std::any_of(lag.begin(), lag.end(), [](double v) { return std::isfinite(v); });
+  eval::WritePlotPng(run.File("eval_curve.png"),
+                     {head ? "lag during training" : "success during training",
+                      "environment steps", head ? "lag (s)" : "success rate"},
+                     {{head ? "lag" : "success", steps, head ? lag : success, {20, 20, 200}}});
+  md << "![evaluation during training](eval_curve.png)\n\n";
+}
+}  // namespace
+
 void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
                       const std::vector<std::vector<double>>& curve) {
   std::ostringstream md;
@@ -146,6 +184,7 @@ void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
          << "![episodes per iteration](training_episodes_per_iteration.png)\n\n";
     }
   }
+  if (report.contains("eval_curve")) WriteEvalCurve(run, report["eval_curve"], md);
   if (report.contains("eval_by_policy")) {
     md << "## Evaluation\n\n```\n" << FormatEvalTable(report["eval_by_policy"]) << "```\n\n";
     for (const auto& [policy, scenarios] : report["eval_by_policy"].items()) {

@@ -31,6 +31,9 @@ struct EvalSection {
   std::vector<std::string> policies{};  // empty: the training behaviour
   int episodes = 10;
   int repeats = 1;
+  // > 0: after every this many training episodes the run pauses, checkpoints, and the evaluator
+  // runs the checkpoint on the training scenario (report.json's eval_curve; wfnn runs only).
+  int every = 0;
 };
 
 struct ServicesSection {
