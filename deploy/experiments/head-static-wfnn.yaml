@@ -14,6 +14,7 @@ eval:
   policies: [wfnn, tpm, proportional]
   episodes: 6
   repeats: 1
+  every: 8                # evaluate the checkpoint on the training scenario every 8 episodes
 services:
   simulators: 2
   slots: 2

@@ -13,8 +13,9 @@
 // --eval-episodes on the evaluation scenario with the evaluation seeds `pursuit train` uses;
 // printed per point: steps of experience, lag, position bias/std, success, settle time and the
 // mean reward per step. At the end of each seed: the first point whose lag is within one control
-// period, the joint-position probe's fit (seed 000 Fig. 11), wall time. --baseline evaluates a
-// hand-coded controller on the same episodes instead of training ("linear": action =
+// period with every episode tracked (success 1), the joint-position probe's fit (seed 000
+// Fig. 11), wall time. --baseline evaluates a hand-coded controller on the same episodes instead
+// of training ("linear": action =
 // C_THETA theta + C_THETA_DOT theta_dot + C_X atan(x / f) + C_DX dx / f, rad/s).
 #include <CLI/CLI.hpp>
 
@@ -320,7 +321,12 @@ int main(int argc, char** argv) {
           wfnn.SetExploration(false);
           last = Evaluate(wfnn, eval_config, eval_episodes, eval_seed,
                           at_end && seed == seeds.back() ? trace_csv : "");
-          if (first_within < 0 && last.Metric("lag_s") <= period) first_within = steps;
+          // Pursuing: lag within one period with every episode tracked (as report.json's
+          // eval_curve; a camera that hardly moves has a lag estimate of 0).
+          if (first_within < 0 && last.Metric("lag_s") <= period &&
+              last.summary.success_mean >= 1.0) {
+            first_within = steps;
+          }
           PrintPoint(steps, last);
         }
       }

@@ -82,8 +82,10 @@ nlohmann::json CheckpointJson(const msg::CheckpointReply& reply) {
           {"policy_version", reply.version()}};
 }
 
-// report.json's eval_curve: the points of eval.every, and for a head scenario the first point
-// whose lag is within one control period (seed 000's "pursues with no lag"; null if none was).
+// report.json's eval_curve: the points of eval.every, and for head/swing the first point that
+// pursues with lag within one control period (seed 000's "pursues with no lag"; null if none
+// did). Pursuing means every evaluation episode kept the target tracked (success 1): a camera
+// that hardly moves has no meaningful lag (the estimate of a still camera is 0).
 nlohmann::json EvalCurveJson(const Experiment& experiment, const nlohmann::json& points,
                              double paused_s) {
   nlohmann::json curve = {{"every_episodes", experiment.eval.every},
@@ -98,8 +100,11 @@ nlohmann::json EvalCurveJson(const Experiment& experiment, const nlohmann::json&
   curve["control_period_s"] = period;
   curve["first_lag_within_one_period"] = nullptr;
   for (const auto& p : points) {
-    const auto lag = p.contains("result") ? p["result"].value("lag_s", nlohmann::json()) : nullptr;
-    if (lag.is_number() && lag.get<double>() <= period) {
+    if (!p.contains("result")) continue;
+    const auto lag = p["result"].value("lag_s", nlohmann::json());
+    const auto success = p["result"].value("success_mean", nlohmann::json());
+    if (lag.is_number() && lag.get<double>() <= period && success.is_number() &&
+        success.get<double>() >= 1.0) {
       curve["first_lag_within_one_period"] = {
           {"episodes", p["episodes"]}, {"env_steps", p["env_steps"]}, {"train_s", p["train_s"]}};
       break;
@@ -586,6 +591,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     paused_s += pause.Seconds();
   };
   const int eval_every = experiment.eval.every;
+  if (eval_every > 0) runner.KeepReadersOpen(hooks);  // the same readers for every part
   size_t begin = 0;
   for (;;) {
     size_t end = specs.size();
@@ -607,6 +613,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
                 e.what());
     }
   }
+  runner.CloseReaders();
   const double train_s = wall.Seconds() - paused_s;
   if (learner_lost() && !stop) {
     const auto& c = runner.Counters();

@@ -29,6 +29,14 @@ struct EpisodeRunner::Readers {
   transport::Reader<msg::RewardPubSubType> rewards;
 };
 
+EpisodeRunner::~EpisodeRunner() = default;
+
+void EpisodeRunner::KeepReadersOpen(const RunHooks& hooks) {
+  if (!held_readers_) held_readers_ = OpenReaders(hooks);
+}
+
+void EpisodeRunner::CloseReaders() { held_readers_.reset(); }
+
 std::unique_ptr<EpisodeRunner::Readers> EpisodeRunner::OpenReaders(const RunHooks& hooks) {
   auto readers = std::unique_ptr<Readers>(new Readers{
       {participant_, topics::kObservation, Purpose::kControl,
@@ -107,7 +115,7 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
   // every sample of the training episodes on the domain (it did: 1.3 GB after 10 minutes of PPO).
   events_.Drain();
   running_ = true;
-  const std::unique_ptr<Readers> readers = OpenReaders(hooks);
+  const std::unique_ptr<Readers> readers = held_readers_ ? nullptr : OpenReaders(hooks);
   struct NotRunning {
     std::atomic<bool>& flag;
     ~NotRunning() { flag = false; }

@@ -62,6 +62,15 @@ class EpisodeRunner {
 
   EpisodeRunner(transport::Participant& participant, const PeerDirectory& peers,
                 RunnerOptions options);
+  ~EpisodeRunner();
+
+  // Keeps one set of readers open for the Run calls that follow (all with this same `hooks`,
+  // which must outlive them) until CloseReaders. Runs that follow each other closely (the
+  // coordinator's eval.every pauses) otherwise open new readers each time, and a simulator whose
+  // writer has not matched the new reader yet (discovery is not symmetric in time) loses the
+  // first samples of an episode to it: the episode then waits for its lease.
+  void KeepReadersOpen(const RunHooks& hooks);
+  void CloseReaders();
 
   // Blocks until every episode finished (committed or failed), `stop` is set, or no progress
   // was made for the timeout (throws std::runtime_error then).
@@ -88,6 +97,7 @@ class EpisodeRunner {
   std::vector<coord::EpisodeKey> lost_attempts_;
   core::BlockingQueue<Event> events_;
   std::atomic<bool> running_{false};
+  std::unique_ptr<Readers> held_readers_;  // KeepReadersOpen's
   transport::Participant& participant_;
   transport::Writer<msg::EpisodeCommandPubSubType> commands_;
 };
