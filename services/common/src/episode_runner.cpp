@@ -37,6 +37,10 @@ void EpisodeRunner::KeepReadersOpen(const RunHooks& hooks) {
 
 void EpisodeRunner::CloseReaders() { held_readers_.reset(); }
 
+namespace {
+constexpr int kWriterMatchGraceMs = 250;
+}  // namespace
+
 std::unique_ptr<EpisodeRunner::Readers> EpisodeRunner::OpenReaders(const RunHooks& hooks) {
   auto readers = std::unique_ptr<Readers>(new Readers{
       {participant_, topics::kObservation, Purpose::kControl,
@@ -63,6 +67,10 @@ std::unique_ptr<EpisodeRunner::Readers> EpisodeRunner::OpenReaders(const RunHook
           readers->actions.MatchedWriters() < 1)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  // Matching is not symmetric in time: the writers may match these readers a little after the
+  // readers matched them, and a sample written in between is lost to them (an evaluator's first
+  // observation: its episode then waited out the lease, 15 of 123 back-to-back requests).
+  std::this_thread::sleep_for(std::chrono::milliseconds(kWriterMatchGraceMs));
   return readers;
 }
 
