@@ -38,6 +38,7 @@
 #include "pursuit/learn/policy_registry.hpp"
 #include "pursuit/learn/wfnn.hpp"
 #include "pursuit/perception/head_features.hpp"
+#include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/head_probe.hpp"
 #include "pursuit/sim/head_env.hpp"
@@ -45,13 +46,6 @@
 namespace {
 
 using namespace pursuit;
-
-double Truth(const sim::Env& env, const std::string& name) {
-  for (const auto& [key, value] : env.GroundTruth()) {
-    if (key == name) return value;
-  }
-  return 0.0;
-}
 
 double AsFloat(double v) { return static_cast<double>(static_cast<float>(v)); }
 
@@ -105,9 +99,10 @@ std::vector<Episode> RunEpisodes(const sim::HeadScenarioConfig& config,
       t.dx_pxps.push_back(next[3]);
       t.visible.push_back(next[4] > 0.5 ? 1 : 0);
       t.action.push_back(a);
-      t.target_bearing.push_back(Truth(*e.env, "target_bearing_rad"));
-      t.true_x_px.push_back(Truth(*e.env, "target_x_px"));
-      t.in_view.push_back(Truth(*e.env, "in_view") > 0.5 ? 1 : 0);
+      const sim::NamedValues truth = e.env->GroundTruth();
+      t.target_bearing.push_back(services::Lookup(truth, "target_bearing_rad", 0.0));
+      t.true_x_px.push_back(services::Lookup(truth, "target_x_px", 0.0));
+      t.in_view.push_back(services::Lookup(truth, "in_view", 0.0) > 0.5 ? 1 : 0);
       e.obs = next;
       if (out.terminated || out.truncated) e.active = false;
     }
