@@ -30,7 +30,9 @@ std::vector<std::vector<double>> ReadCsv(const std::string& path) {
 }
 
 TEST(PpoSnake, DirectAgentImprovesOverAFewIterations) {
-  constexpr int kIterations = 20;
+  // 20 iterations left the mean action's return at 0.00-0.15 m (one CI failure at 0.00 against
+  // the untrained -0.19 m); 40 gave 3.1-6.4 m on 3 runs, so the margin below is wide.
+  constexpr int kIterations = 40;
   const std::string out = FreshDir("ppo-snake");
   const auto train = RunCommand(
       Bin("pursuit") + " train " + kExperiment + " --out " + out +
@@ -65,7 +67,7 @@ TEST(PpoSnake, DirectAgentImprovesOverAFewIterations) {
       nlohmann::json::parse(untrained_run.output.substr(untrained_run.output.find('{')));
   std::printf("mean return on snake/train: trained %.2f m, untrained %.2f m\n",
               trained["mean_return"].get<double>(), untrained["mean_return"].get<double>());
-  EXPECT_GT(trained["mean_return"].get<double>(), untrained["mean_return"].get<double>() + 0.2);
+  EXPECT_GT(trained["mean_return"].get<double>(), untrained["mean_return"].get<double>() + 1.0);
 }
 
 }  // namespace
