@@ -53,6 +53,7 @@ TEST(CliTrain, EvalEveryEvaluatesTheCheckpointDuringTrainingAndRecordsTheCurve) 
   const auto r = RunCommand(Bin("pursuit") + " train " + SourceDir() +
                             "/deploy/experiments/head-swing-wfnn.yaml --out " + out +
                             " --domain 195 --set train.episodes=8 --set eval.every=4"
+                            " --set learner.replay_ratio=10"
                             " --set eval.episodes=2 --set 'eval.policies=[wfnn]'"
                             " --set 'eval.scenarios=[head/swing]'");
   ASSERT_EQ(r.exit_code, 0) << r.output;

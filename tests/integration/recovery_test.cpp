@@ -24,8 +24,10 @@ namespace {
 using services::ChildProcess;
 
 const std::string kExperiment = SourceDir() + "/deploy/experiments/head-static-wfnn.yaml";
-// 8 episodes of 450 steps, a checkpoint every 2.
+// 8 episodes of 450 steps, a checkpoint every 2; a replay ratio of 10 rather than the
+// experiment's 300, so that a learner's debt stays short under the sanitizers too.
 const std::vector<std::string> kShort{"--log-level", "info",
+                                      "--set",       "learner.replay_ratio=10",
                                       "--set",       "eval.scenarios=[]",
                                       "--set",       "train.episodes=8",
                                       "--set",       "train.checkpoint_every=2",

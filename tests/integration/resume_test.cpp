@@ -22,9 +22,11 @@ namespace pursuit::testing {
 namespace {
 
 const std::string kExperiment = SourceDir() + "/deploy/experiments/head-static-wfnn.yaml";
-// Short runs without evaluation, on one simulator with two slots.
+// Short runs without evaluation, on one simulator with two slots, with a replay ratio of 10
+// (the experiment's 300 would make each checkpoint wait longer for the learner's debt).
 const std::string kShort =
-    " --log-level warn --set eval.scenarios=[] --set services.simulators=1 --set services.slots=2";
+    " --log-level warn --set eval.scenarios=[] --set services.simulators=1 --set services.slots=2"
+    " --set learner.replay_ratio=10";
 
 std::vector<std::string> Lines(const std::string& path) {
   std::vector<std::string> lines;
@@ -149,7 +151,8 @@ TEST(Resume, SigintWritesALastCheckpointThatAResumeContinues) {
   services::ChildProcess train(
       {Bin("pursuit"), "train", kExperiment, "--out", out, "--domain", "184", "--log-level",
        "warn", "--set", "train.episodes=400", "--set", "train.checkpoint_every=0", "--set",
-       "eval.scenarios=[]", "--set", "services.simulators=1", "--set", "services.slots=2"},
+       "eval.scenarios=[]", "--set", "services.simulators=1", "--set", "services.slots=2", "--set",
+       "learner.replay_ratio=10"},
       out + "-train.log");
   // Stop it once a few episodes are committed (metrics rows come every 4).
   for (int i = 0; i < 600 && Lines(out + "/metrics.csv").size() < 3; ++i) {

@@ -28,7 +28,7 @@ TEST(WfnnFixation, TrainedControllerFixatesWhereTheUntrainedOneDoesNot) {
   ASSERT_EQ(train.exit_code, 0) << train.output;
   const auto report = ReadJson(out + "/report.json");
   EXPECT_EQ(report["env_steps"], 80 * 90);
-  EXPECT_EQ(report["checkpoint"]["replay_updates"], 10 * 80 * 90);
+  EXPECT_EQ(report["checkpoint"]["replay_updates"], 300 * 80 * 90);  // the experiment's ratio
   const auto& trained = report["eval"]["head/static"];
 
   const auto untrained_run =
