@@ -8,6 +8,7 @@
 //       [--set learner.wfnn.gamma=0.8 ...] [--seeds 1,2,3] [--eval-every 8]
 //       [--eval-episodes 6] [--eval-scenario head/swing] [--trace-csv trace.csv]
 //       [--baseline tpm|proportional|linear:C_THETA,C_THETA_DOT,C_X,C_DX]
+//       [--q-check linear:C_THETA,C_THETA_DOT,C_X,C_DX]
 //
 // Per seed: every --eval-every training episodes the greedy policy (exploration off) runs
 // --eval-episodes on the evaluation scenario with the evaluation seeds `pursuit train` uses;
@@ -16,7 +17,11 @@
 // period with every episode tracked (success 1), the joint-position probe's fit (seed 000
 // Fig. 11), wall time. --baseline evaluates a hand-coded controller on the same episodes instead
 // of training ("linear": action =
-// C_THETA theta + C_THETA_DOT theta_dot + C_X atan(x / f) + C_DX dx / f, rad/s).
+// C_THETA theta + C_THETA_DOT theta_dot + C_X atan(x / f) + C_DX dx / f, rad/s). --q-check
+// compares, after training, the learned Q with the discounted returns actually earned, on the
+// greedy policy's own episodes and on those of a reference controller: a Q that is right about
+// its own policy but undervalues a better controller's states and actions has settled on its
+// policy's fixed point.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -37,6 +42,7 @@
 #include "pursuit/learn/head_controllers.hpp"
 #include "pursuit/learn/policy_registry.hpp"
 #include "pursuit/learn/wfnn.hpp"
+#include "pursuit/learn/wfnn_q_function.hpp"
 #include "pursuit/perception/head_features.hpp"
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
@@ -213,6 +219,36 @@ std::string Stats(std::vector<double> v) {
   return buf;
 }
 
+// --q-check: the learned Q against the discounted return G_t each step earned, averaged over the
+// steps that have 45 steps after them (gamma^45 < 0.01 for gamma 0.9, so G_t is nearly the whole
+// return), on `policy`'s episodes.
+void PrintQCheck(const char* label, learn::Policy& policy, const learn::WfnnLearner& wfnn,
+                 const learn::WfnnConfig& config, const sim::HeadScenarioConfig& scenario,
+                 const std::vector<uint64_t>& seeds) {
+  constexpr size_t kTail = 45;
+  const learn::WfnnQFunction q(config);
+  const learn::Mlp net = wfnn.LearnerNetwork();
+  double returns = 0.0, taken = 0.0, best = 0.0;
+  long n = 0;
+  for (const auto& e : RunEpisodes(scenario, seeds, policy)) {
+    const auto& steps = e.transitions;
+    for (size_t t = 0; t + kTail < steps.size(); ++t) {
+      double g = 0.0, discount = 1.0;
+      for (size_t k = t; k < steps.size(); ++k, discount *= config.gamma) {
+        g += discount * steps[k].reward;
+      }
+      returns += g;
+      taken += q.Value(net, steps[t].observation, steps[t].action);
+      best += q.BestValues(net, steps[t].observation.transpose())[0];
+      ++n;
+    }
+  }
+  const double count = static_cast<double>(std::max(1L, n));
+  std::printf("  Q check on %s's episodes: return earned %.3f, Q(s, its action) %.3f, "
+              "max_u Q(s, u) %.3f (%ld steps)\n",
+              label, returns / count, taken / count, best / count, n);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -225,6 +261,7 @@ int main(int argc, char** argv) {
   std::string eval_scenario = "head/swing";
   std::string trace_csv;
   std::string baseline;
+  std::string q_check;
   app.add_option("--experiment", experiment_file, "head-*-wfnn experiment YAML")
       ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "KEY=VALUE override, as for pursuit train");
@@ -239,6 +276,9 @@ int main(int argc, char** argv) {
   app.add_option("--baseline", baseline,
                  "evaluate tpm, proportional or linear:C_THETA,C_THETA_DOT,C_X,C_DX instead of "
                  "training");
+  app.add_option("--q-check", q_check,
+                 "after training, compare Q with the returns earned by the greedy policy and by "
+                 "this reference controller (tpm, proportional or linear:...)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -326,6 +366,13 @@ int main(int argc, char** argv) {
         }
       }
       wfnn.SetExploration(false);
+      if (!q_check.empty()) {
+        std::vector<uint64_t> check_seeds;
+        for (int e = 0; e < 12; ++e) check_seeds.push_back(core::EpisodeSeed(eval_seed, e));
+        auto reference = MakeBaseline(q_check, eval_config);
+        PrintQCheck(q_check.c_str(), *reference, wfnn, config, eval_config, check_seeds);
+        PrintQCheck("greedy WFNN", wfnn, wfnn, config, eval_config, check_seeds);
+      }
       const auto probe = services::RunHeadProbe(wfnn, "joint-position", swing_config);
       const auto fit = [&](const char* key) {
         return probe.at(key).is_number() ? probe.at(key).get<double>() : std::nan("");
