@@ -9,6 +9,7 @@ train:
   behaviour: wfnn
   episodes: 80            # 80 x 90 steps = 7200 steps (8 minutes at 15 Hz)
   episodes_per_batch: 4
+  sync_replay: true       # replay between batches: a seed gives one run, as the in-process study
 eval:
   scenarios: [head/swing, head/static]
   policies: [wfnn, tpm, proportional]

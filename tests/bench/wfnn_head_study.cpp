@@ -74,10 +74,14 @@ struct Episode {
   std::vector<learn::ReplayTransition> transitions;
 };
 
-// Runs one episode per seed side by side, stepping them in turn, each action from
-// `act(observation row)`; returns the episodes (transitions and traces) in seed order.
+// Runs one episode per seed side by side, stepping them in turn, each action from `policy`;
+// returns the episodes (transitions and traces) in seed order. With `learner` and `episode_ids`
+// the learner acts with its exploration noise keyed by (episode id, step), as the learner service
+// does for `pursuit train`.
 std::vector<Episode> RunEpisodes(const sim::HeadScenarioConfig& config,
-                                 const std::vector<uint64_t>& seeds, learn::Policy& policy) {
+                                 const std::vector<uint64_t>& seeds, learn::Policy& policy,
+                                 learn::WfnnLearner* learner = nullptr,
+                                 const std::vector<uint64_t>& episode_ids = {}) {
   std::vector<Episode> episodes(seeds.size());
   for (size_t i = 0; i < seeds.size(); ++i) {
     auto& e = episodes[i];
@@ -90,14 +94,19 @@ std::vector<Episode> RunEpisodes(const sim::HeadScenarioConfig& config,
   }
   for (bool any = true; any;) {
     any = false;
-    for (auto& e : episodes) {
+    for (size_t i = 0; i < episodes.size(); ++i) {
+      auto& e = episodes[i];
       if (!e.active) continue;
       any = true;
-      const double a = AsFloat(policy.Act(e.obs.transpose())(0, 0));
+      const auto step = static_cast<uint32_t>(e.transitions.size());
+      const learn::Matrix row = e.obs.transpose();
+      const learn::Matrix act = learner != nullptr ? learner->Act(row, {{episode_ids[i], step}})
+                                                   : policy.Act(row);
+      const double a = AsFloat(act(0, 0));
       const auto out = e.env->Step(std::vector<double>{a});
       const Eigen::VectorXd next = Observe(*e.env, e.features);
       e.transitions.push_back(
-          {e.obs, Eigen::VectorXd::Constant(1, a), AsFloat(out.reward), next, out.terminated});
+          {e.obs, Eigen::VectorXd::Constant(1, a), out.reward, next, out.terminated});
       auto& t = e.trace;  // as services::MakeHeadTrace: step k is the state after action k
       t.joint_angle.push_back(next[0]);
       t.joint_velocity.push_back(next[1]);
@@ -334,11 +343,13 @@ int main(int argc, char** argv) {
       PrintHeader();
       for (int done = 0; done < experiment.train.episodes;) {
         std::vector<uint64_t> batch_seeds;
+        std::vector<uint64_t> batch_ids;
         for (int k = 0; k < batch && done < experiment.train.episodes; ++k, ++done) {
           batch_seeds.push_back(core::EpisodeSeed(seed, static_cast<uint64_t>(done)));
+          batch_ids.push_back(static_cast<uint64_t>(done));
         }
         wfnn.SetExploration(true);
-        for (const auto& e : RunEpisodes(train_config, batch_seeds, wfnn)) {
+        for (const auto& e : RunEpisodes(train_config, batch_seeds, wfnn, &wfnn, batch_ids)) {
           for (const auto& t : e.transitions) {
             if (wfnn.Add(t)) owed += experiment.learner.replay_ratio;
           }

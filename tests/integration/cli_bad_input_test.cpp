@@ -100,6 +100,15 @@ TEST(CliBadInput, EvalEveryNeedsAWfnnRun) {
       << r.output;
 }
 
+TEST(CliBadInput, SyncReplayNeedsAWfnnRun) {
+  const auto r =
+      Train(SourceDir() + "/deploy/experiments/head-tpm.yaml", "--set train.sync_replay=true");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("train.sync_replay: replaying between batches needs a replaying"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(CliBadInput, BadOverrideIsRejected) {
   const auto r = Train(SourceDir() + "/deploy/experiments/head-tpm.yaml",
                        "--set scenarios.head/swing.pendulum.length_m=-1");

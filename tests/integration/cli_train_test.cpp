@@ -48,6 +48,35 @@ TEST(CliTrain, FiveServicesCompleteAnExperimentWithEveryTransitionAccountedFor) 
   }
 }
 
+// train.sync_replay: the learner trains only between batches, and the run waits for it. 12
+// episodes of 90 steps in batches of 4, 100 updates per transition: barriers after 4 and 8
+// episodes, each after the whole debt of the transitions before it (more than the learner pays
+// while the coordinator merely asks), and the last checkpoint after all of it. With the noise
+// keyed by episode and step as well, a second run with the seed is the same run: the same
+// returns and, bit for bit, the same learner.
+TEST(CliTrain, SyncReplayWaitsForTheReplayDebtBetweenBatchesAndRepeatsARunExactly) {
+  std::vector<nlohmann::json> reports;
+  for (const char* name : {"train-sync-replay", "train-sync-replay-again"}) {
+    const std::string out = FreshDir(name);
+    const auto r = RunCommand(Bin("pursuit") + " train " + SourceDir() +
+                              "/deploy/experiments/head-swing-wfnn.yaml --out " + out +
+                              " --domain 199 --log-level warn --set train.episodes=12"
+                              " --set train.sync_replay=true --set learner.replay_ratio=100"
+                              " --set eval.every=0 --set 'eval.scenarios=[]'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    reports.push_back(ReadJson(out + "/report.json"));
+  }
+  const auto& report = reports[0];
+  ASSERT_TRUE(report.contains("sync_replay")) << report.dump(2);
+  EXPECT_EQ(report["sync_replay"]["barriers"], 2);
+  EXPECT_EQ(report["sync_replay"]["updates_at_barriers"], nlohmann::json({36000, 72000}));
+  EXPECT_EQ(report["checkpoint"]["replay_updates"], 100 * 12 * 90);
+  EXPECT_EQ(report["env_steps"], 12 * 90);
+  EXPECT_EQ(report["transitions"]["duplicates_at_learners"], 0);
+  EXPECT_EQ(reports[1]["episode_returns"], report["episode_returns"]);
+  EXPECT_EQ(reports[1]["checkpoint"]["sha256"], report["checkpoint"]["sha256"]);
+}
+
 TEST(CliTrain, EvalEveryEvaluatesTheCheckpointDuringTrainingAndRecordsTheCurve) {
   const std::string out = FreshDir("train-eval-every");
   const auto r = RunCommand(Bin("pursuit") + " train " + SourceDir() +

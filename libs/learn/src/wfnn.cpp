@@ -70,6 +70,25 @@ Matrix WfnnLearner::Act(const Matrix& observations) {
   return actions;
 }
 
+Matrix WfnnLearner::Act(const Matrix& observations, const std::vector<NoiseKey>& keys) {
+  if (static_cast<Eigen::Index>(keys.size()) != observations.rows()) {
+    throw std::invalid_argument("wfnn Act: " + std::to_string(keys.size()) + " noise keys for " +
+                                std::to_string(observations.rows()) + " observation rows");
+  }
+  Matrix actions = GreedyActions(observations);
+  if (!exploration_.load() || config_.exploration_std <= 0.0) return actions;
+  for (Eigen::Index r = 0; r < actions.rows(); ++r) {
+    const NoiseKey& key = keys[static_cast<size_t>(r)];
+    std::mt19937_64 rng(core::EpisodeSeed(
+        core::EpisodeSeed(config_.seed, key.episode_id, kExplorationStream), key.step));
+    std::normal_distribution<double> noise(0.0, config_.exploration_std);
+    Eigen::VectorXd a = actions.row(r).transpose();
+    for (Eigen::Index j = 0; j < a.size(); ++j) a[j] += noise(rng);
+    actions.row(r) = q_.ClipToBounds(a).transpose();
+  }
+  return actions;
+}
+
 bool WfnnLearner::Add(const ReplayTransition& t) {
   CheckSize(t.observation, config_.state_size, "observation");
   CheckSize(t.action, config_.action_size, "action");

@@ -1,5 +1,6 @@
 #include "pursuit/services/coordinator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -445,11 +446,13 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     columns = {"iteration", "episodes", "env_steps", "mean_reward", "steps_per_s", "wall_s",
                "mean_episode_length", "episodes_in_iteration"};
   }
+  const bool sync_replay = experiment.train.sync_replay && !streaming;
   const auto publish = [&](const std::vector<coord::Transition>& transitions) {
     for (size_t start = 0; start < transitions.size(); start += kTransitionsPerExperience) {
       msg::Experience batch;
       batch.coordinator_id(id);
       batch.batch_id(batch_id++);
+      batch.replay_at_barrier(sync_replay);
       const size_t end = std::min(transitions.size(), start + kTransitionsPerExperience);
       for (size_t i = start; i < end; ++i) batch.transitions().push_back(ToMsg(transitions[i]));
       // Never drop experience: a full writer history (a slow learner) blocks the run instead.
@@ -463,6 +466,27 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       }
       published += end - start;
     }
+  };
+  // train.sync_replay: a batch's experience waits here until the batch is done, then goes out in
+  // episode order, so that the learner trains only between batches.
+  std::vector<std::pair<uint64_t, std::vector<coord::Transition>>> held;
+  const auto publish_held = [&] {
+    std::sort(held.begin(), held.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [episode, transitions] : held) publish(transitions);
+    held.clear();
+  };
+  uint64_t barriers = 0;
+  nlohmann::json updates_at_barriers = nlohmann::json::array();
+  const auto replay_barrier = [&] {  // the learner pays its debt; the next batch acts after it
+    msg::CheckpointRequest request;
+    request.behaviour(experiment.train.behaviour);
+    request.path(checkpoint_link);
+    request.expect_transitions(published.load());
+    request.barrier(true);
+    const msg::CheckpointReply reply = CallLearner(*checkpointer, request, 15.0, learner_lost);
+    ++barriers;
+    updates_at_barriers.push_back(reply.updates());
   };
   double paused_s = 0.0;  // in evaluations during training (eval.every), left out of train_s
   const auto progress = [&](long done) {
@@ -518,20 +542,25 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
 
   const auto on_episode = [&](coord::CompletedEpisode&& ep) {
     ++episodes_done;
+    const size_t steps = ep.transitions.size();
     if (!ep.failed) {
-      if (!streaming) publish(ep.transitions);
-      env_steps += ep.transitions.size();
+      if (sync_replay) {
+        held.emplace_back(ep.key.episode_id, std::move(ep.transitions));
+      } else if (!streaming) {
+        publish(ep.transitions);
+      }
+      env_steps += steps;
       returns[ep.key.episode_id] = ep.total_reward;
       batch_reward += ep.total_reward;
       reward_sum += ep.total_reward;
-      last_100.emplace_back(ep.total_reward, static_cast<double>(ep.transitions.size()));
+      last_100.emplace_back(ep.total_reward, static_cast<double>(steps));
       if (last_100.size() > 100) last_100.pop_front();
     }
     if (streaming) return;  // rows and progress follow the PPO batches
     if (ep.failed) {
       failed_ids.push_back(ep.key.episode_id);
     } else {
-      lengths[ep.key.episode_id] = ep.transitions.size();
+      lengths[ep.key.episode_id] = steps;
     }
     ++batch_episodes;
     const double elapsed = wall.Seconds() - paused_s;
@@ -555,6 +584,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     if (checkpointer && every > 0 && episodes_done % static_cast<uint64_t>(every) == 0 &&
         episodes_done < static_cast<uint64_t>(episode_count) && !stop && !learner_lost()) {
       try {
+        publish_held();  // the checkpoint holds every committed episode's experience
         write_checkpoint(15.0);
       } catch (const std::exception& e) {  // the run goes on; the next one may succeed
         ++checkpoint_failures;
@@ -591,25 +621,38 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     paused_s += pause.Seconds();
   };
   const int eval_every = experiment.eval.every;
-  if (eval_every > 0) runner.KeepReadersOpen(hooks);  // the same readers for every part
+  // The same readers for every part.
+  if (eval_every > 0 || sync_replay) runner.KeepReadersOpen(hooks);
   size_t begin = 0;
   for (;;) {
+    // Parts end at the next multiple of eval.every episodes and, with sync_replay, of
+    // episodes_per_batch (a resume may be mid-way).
+    const auto episodes_to_multiple = [&](int every) {
+      const auto n = static_cast<uint64_t>(every);
+      return static_cast<size_t>(n - episodes_done % n);
+    };
     size_t end = specs.size();
-    if (eval_every >
-        0) {  // up to the next multiple of eval.every episodes (a resume may be mid-way)
-      const auto every = static_cast<uint64_t>(eval_every);
-      end = std::min<size_t>(end, begin + static_cast<size_t>(every - episodes_done % every));
+    if (eval_every > 0) end = std::min(end, begin + episodes_to_multiple(eval_every));
+    if (sync_replay) {
+      end = std::min(end, begin + episodes_to_multiple(experiment.train.episodes_per_batch));
     }
     runner.Run(std::vector<coord::EpisodeSpec>(specs.begin() + static_cast<long>(begin),
                                                specs.begin() + static_cast<long>(end)),
                on_episode, stop, hooks);
+    publish_held();
     begin = end;
     if (begin >= specs.size() || stop || learner_lost()) break;
+    const bool evaluate = eval_every > 0 && episodes_done % static_cast<uint64_t>(eval_every) == 0;
     try {
-      evaluate_checkpoint(write_checkpoint(15.0).path());
+      if (evaluate) {
+        evaluate_checkpoint(write_checkpoint(15.0).path());  // it pays the replay debt too
+      } else if (sync_replay) {
+        replay_barrier();
+      }
     } catch (const std::exception& e) {  // as a periodic checkpoint: the run goes on
-      ++checkpoint_failures;
-      log->warn("checkpoint for the evaluation after {} episodes not written: {}", episodes_done,
+      if (evaluate) ++checkpoint_failures;
+      log->warn("{} after {} episodes failed: {}",
+                evaluate ? "checkpoint for the evaluation" : "replay barrier", episodes_done,
                 e.what());
     }
   }
@@ -694,6 +737,9 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     report["train_s"] = train_s_before + wall.Seconds() - paused_s;  // ends when the debt is paid
   }
   if (eval_every > 0) report["eval_curve"] = EvalCurveJson(experiment, eval_points, paused_s);
+  if (sync_replay) {
+    report["sync_replay"] = {{"barriers", barriers}, {"updates_at_barriers", updates_at_barriers}};
+  }
   if (learning) {
     report["checkpoints"] = {{"every_episodes", experiment.train.checkpoint_every},
                              {"written", checkpoints_written},

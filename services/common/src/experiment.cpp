@@ -248,7 +248,8 @@ Experiment LoadExperiment(const std::string& file, const std::vector<std::string
 
   const auto train = root.Child("train");
   train.RejectUnknownKeys(
-      {"scenario", "behaviour", "episodes", "episodes_per_batch", "checkpoint_every"});
+      {"scenario", "behaviour", "episodes", "episodes_per_batch", "checkpoint_every",
+       "sync_replay"});
   e.train.scenario = train.GetString("scenario", e.train.scenario);
   CheckScenarioName(train, "scenario", e.train.scenario);
   e.train.behaviour = train.GetString("behaviour", e.train.behaviour);
@@ -258,6 +259,12 @@ Experiment LoadExperiment(const std::string& file, const std::vector<std::string
       train.GetInt("episodes_per_batch", e.train.episodes_per_batch, 1, 100000);
   e.train.checkpoint_every =
       train.GetInt("checkpoint_every", e.train.checkpoint_every, 0, 10000000);
+  e.train.sync_replay = train.GetBool("sync_replay", e.train.sync_replay);
+  if (e.train.sync_replay && e.train.behaviour != "wfnn") {
+    train.Problems().Add(train.Where("sync_replay") +
+                         ": replaying between batches needs a replaying learner; train.behaviour "
+                         "is " + e.train.behaviour + " (accepted with sync_replay: wfnn)");
+  }
 
   const auto eval = root.Child("eval");
   eval.RejectUnknownKeys({"scenarios", "policies", "episodes", "repeats", "every"});

@@ -112,7 +112,8 @@ void LearnerService::OnExperience(msg::Experience&& e) {
   }
   if (added > 0) {
     std::lock_guard<std::mutex> lock(train_mutex_);
-    updates_owed_ += learning_.replay_ratio * static_cast<double>(added);
+    (e.replay_at_barrier() ? deferred_owed_ : updates_owed_) +=
+        learning_.replay_ratio * static_cast<double>(added);
     train_cv_.notify_all();
   }
 }
@@ -316,6 +317,9 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
     // Pay the replay debt first, so the checkpoint reflects every transition received.
     {
       std::unique_lock<std::mutex> lock(train_mutex_);
+      updates_owed_ += deferred_owed_;  // a sync_replay batch's debt falls due now
+      deferred_owed_ = 0.0;
+      train_cv_.notify_all();
       train_cv_.wait_for(lock, std::chrono::seconds(600), [this] {
         return StopRequested() || updates_owed_ < 1.0 ||
                static_cast<int>(wfnn_->ReplaySize()) < learning_.min_replay;
@@ -323,6 +327,14 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
     }
     const core::Stopwatch watch;
     wfnn->Publish();
+    if (request.barrier()) {  // train.sync_replay: the next batch acts with these weights
+      reply.status(0);
+      reply.updates(wfnn->UpdateCount());
+      reply.transitions(wfnn->ReplaySize());
+      reply.version(wfnn->Version());
+      reply.seconds(watch.Seconds());
+      return reply;
+    }
     const std::string bytes = wfnn->Serialize();
     auto store = StoreOf(request);
     const uint64_t seq = store.Save(Parts(bytes, request.ledger()), FaultPauseAfterParts());
@@ -388,6 +400,7 @@ msg::CheckpointReply LearnerService::RestoreCheckpoint(const msg::CheckpointRequ
       seen_transitions_.Clear();
       transitions_ = 0;
       updates_owed_ = 0.0;
+      deferred_owed_ = 0.0;
       updates_ = restored->UpdateCount();
     }
     reply.status(0);
@@ -472,7 +485,15 @@ void LearnerService::ActOn(std::vector<msg::Observation>& batch) {
       continue;
     }
     learn::Policy& policy = *group_policy[key];
-    const learn::Matrix out = policy.Act(ObservationRows(rows, policy.ObservationSize()));
+    const learn::Matrix observations = ObservationRows(rows, policy.ObservationSize());
+    learn::Matrix out;
+    if (auto* wfnn = dynamic_cast<learn::WfnnLearner*>(&policy)) {
+      std::vector<learn::WfnnLearner::NoiseKey> noise_keys;  // noise by episode and step
+      for (const auto* o : rows) noise_keys.push_back({o->episode_id(), o->step()});
+      out = wfnn->Act(observations, noise_keys);
+    } else {
+      out = policy.Act(observations);
+    }
     ++batches_;
     for (size_t i = 0; i < rows.size(); ++i) {
       actions_out_.Write(MakeAction(*rows[i], out, static_cast<Eigen::Index>(i),

@@ -197,6 +197,36 @@ TEST(WfnnLearner, ExplorationOffIsDeterministicAndOnStaysInBounds) {
   EXPECT_THROW(learner.Act(Matrix::Zero(1, 4)), std::invalid_argument);
 }
 
+// Keyed noise: a row's noise depends on its (episode, step) only, not on the call order or on
+// the other rows of the call, and keys spread it like the unkeyed stream does.
+TEST(WfnnLearner, KeyedExplorationDependsOnlyOnEpisodeAndStep) {
+  WfnnLearner learner;
+  const Matrix obs = HeadObs(0.1, 0.2, -30.0, 10.0);
+  const double greedy = learner.GreedyActions(obs)(0, 0);
+  const WfnnLearner::NoiseKey key{7, 3};
+  const Matrix alone = learner.Act(obs, {key});
+  Matrix pair(2, 5);
+  pair.row(0) = obs;
+  pair.row(1) = obs;
+  const Matrix with_other = learner.Act(pair, {{9, 1}, key});  // after another row
+  EXPECT_EQ(alone(0, 0), with_other(1, 0));
+  EXPECT_NE(alone(0, 0), with_other(0, 0));
+  EXPECT_NE(alone(0, 0), greedy);
+  Matrix batch(200, 5);
+  std::vector<WfnnLearner::NoiseKey> keys;
+  for (int r = 0; r < 200; ++r) {
+    batch.row(r) = obs;
+    keys.push_back({static_cast<uint64_t>(r / 20), static_cast<uint32_t>(r % 20)});
+  }
+  const Matrix noisy = learner.Act(batch, keys);
+  EXPECT_GT(noisy.maxCoeff() - noisy.minCoeff(), 0.3);
+  EXPECT_LE(noisy.cwiseAbs().maxCoeff(), 2.0);
+  EXPECT_NEAR(noisy.mean(), greedy, 0.1);
+  learner.SetExploration(false);
+  EXPECT_EQ(learner.Act(obs, {key})(0, 0), greedy);
+  EXPECT_THROW(learner.Act(pair, {key}), std::invalid_argument);
+}
+
 TEST(WfnnLearner, AddChecksSizesAndDropsNonFiniteTransitions) {
   WfnnLearner learner;
   const Eigen::VectorXd x = Vec({0, 0, 0, 0, 1});

@@ -40,6 +40,7 @@
 #include <random>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "pursuit/learn/mlp.hpp"
 #include "pursuit/learn/policy.hpp"
@@ -72,6 +73,16 @@ class WfnnLearner final : public Policy {
   // Greedy wire of the acting copy, plus N(0, exploration_std) noise clipped to the bounds while
   // exploration is on. Throws std::invalid_argument for a column count other than the state size.
   Matrix Act(const Matrix& observations) override;
+  // Which step of which episode an observation row is.
+  struct NoiseKey {
+    uint64_t episode_id = 0;
+    uint32_t step = 0;
+  };
+  // As Act, but row r's noise is drawn from (seed, keys[r]) instead of one stream in call order:
+  // an episode explores the same way however the requests of parallel envs interleave, which
+  // makes a train.sync_replay run reproducible. Throws std::invalid_argument unless there is one
+  // key per row.
+  Matrix Act(const Matrix& observations, const std::vector<NoiseKey>& keys);
   // Number of publishes of the learner weights to the acting copy.
   unsigned Version() const override { return version_.load(); }
   // Raises the version to at least `floor` (never lowers it). A learner restored from a

@@ -24,6 +24,12 @@ struct TrainSection {
   // A learning behaviour's checkpoint (with the coordinator's ledger) every this many committed
   // episodes, and one at the end (also on SIGINT/SIGTERM); 0: only the one at the end.
   int checkpoint_every = 20;
+  // true (wfnn runs): the episodes of a batch all act with the same weights, and the learner
+  // replays between batches: the run holds a batch's experience until the batch is done,
+  // publishes it in episode order and waits for the learner to pay its replay debt before the
+  // next batch starts (as tests/bench/wfnn_head_study.cpp does in-process). false: the learner
+  // replays beside acting, so the acting weights can lag the experience.
+  bool sync_replay = false;
 };
 
 struct EvalSection {

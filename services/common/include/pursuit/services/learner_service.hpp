@@ -97,6 +97,9 @@ class LearnerService final : public Service {
   std::mutex train_mutex_;
   std::condition_variable train_cv_;
   double updates_owed_ = 0.0;  // guarded by train_mutex_
+  // Owed for experience sent with replay_at_barrier, due at the next checkpoint request (also
+  // guarded by train_mutex_).
+  double deferred_owed_ = 0.0;
   std::atomic<uint64_t> updates_{0};
   std::thread trainer_;
   std::unique_ptr<learn::PpoOnPolicyHost> ppo_;  // guarded by mutex_
