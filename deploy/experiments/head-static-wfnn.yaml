@@ -22,9 +22,9 @@ services:
 learner:
   # Replay updates per received transition. The seed's replay ran beside 15 Hz control, with
   # time for thousands of updates per step; 300 (about 4 us each here) lets the Q function settle
-  # between batches. Against 10 at learning rate 0.01 (README, seeds 1-6 in-process) it lowers the
-  # swing-trained lag (0.138 against 0.155 s) and gives the seed's probe finding: static-trained
-  # controllers closer to the static model on 4 of 6 seeds (1 of 6 with 10).
+  # between batches. Against 10 at learning rate 0.01 (README, seeds 1-6) it lowers the
+  # swing-trained lag from 0.178 to 0.116 s, below the static-trained controllers' 0.205 s as in
+  # the seed, and every swing-trained controller's probe is closer to the pendulum model.
   replay_ratio: 300
   min_replay: 200
   wfnn: {wires: 9, hidden: 30, learning_rate: 0.003, gamma: 0.9, smoothing: 0.01,

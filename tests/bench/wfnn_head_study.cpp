@@ -1,8 +1,9 @@
 // WFNN on the active head, in-process and deterministic: the training loop of `pursuit train`
-// for a head-*-wfnn experiment (same scenarios, episode seeds, observation, reward and learner
-// config) with the replay paid in-line after each batch of episodes instead of on a thread
-// beside acting. One seed gives one result, so learner settings can be compared; the
-// distributed run differs only in which weight version acts at which step.
+// with train.sync_replay for a head-*-wfnn experiment (same scenarios, episode seeds,
+// observation, reward, learner config and exploration noise keyed by episode and step), with
+// the replay paid in-line after each batch of episodes. One seed gives one result, the one
+// `pursuit train` gives with that seed (every eval_curve point and probe equal), so learner
+// settings can be compared without the services.
 //
 //   build/bin/pursuit_wfnn_head_study [--experiment deploy/experiments/head-swing-wfnn.yaml]
 //       [--set learner.wfnn.gamma=0.8 ...] [--seeds 1,2,3] [--eval-every 8]
