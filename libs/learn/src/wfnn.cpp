@@ -56,16 +56,23 @@ Matrix WfnnLearner::GreedyActions(const Matrix& observations) const {
   return q_.GreedyActions(*net, observations);
 }
 
+void WfnnLearner::ExploreRow(Matrix& actions, Eigen::Index r, std::mt19937_64& rng,
+                             std::normal_distribution<double>& noise) const {
+  Eigen::VectorXd a = actions.row(r).transpose();
+  for (Eigen::Index j = 0; j < a.size(); ++j) a[j] += noise(rng);
+  actions.row(r) = q_.ClipToBounds(a).transpose();
+}
+
+bool WfnnLearner::Exploring() const {
+  return exploration_.load() && config_.exploration_std > 0.0;
+}
+
 Matrix WfnnLearner::Act(const Matrix& observations) {
   Matrix actions = GreedyActions(observations);
-  if (exploration_.load() && config_.exploration_std > 0.0) {
+  if (Exploring()) {
     std::normal_distribution<double> noise(0.0, config_.exploration_std);
     std::lock_guard lock(act_mutex_);
-    for (Eigen::Index r = 0; r < actions.rows(); ++r) {
-      Eigen::VectorXd a = actions.row(r).transpose();
-      for (Eigen::Index j = 0; j < a.size(); ++j) a[j] += noise(act_rng_);
-      actions.row(r) = q_.ClipToBounds(a).transpose();
-    }
+    for (Eigen::Index r = 0; r < actions.rows(); ++r) ExploreRow(actions, r, act_rng_, noise);
   }
   return actions;
 }
@@ -76,15 +83,13 @@ Matrix WfnnLearner::Act(const Matrix& observations, const std::vector<NoiseKey>&
                                 std::to_string(observations.rows()) + " observation rows");
   }
   Matrix actions = GreedyActions(observations);
-  if (!exploration_.load() || config_.exploration_std <= 0.0) return actions;
+  if (!Exploring()) return actions;
   for (Eigen::Index r = 0; r < actions.rows(); ++r) {
     const NoiseKey& key = keys[static_cast<size_t>(r)];
     std::mt19937_64 rng(core::EpisodeSeed(
         core::EpisodeSeed(config_.seed, key.episode_id, kExplorationStream), key.step));
     std::normal_distribution<double> noise(0.0, config_.exploration_std);
-    Eigen::VectorXd a = actions.row(r).transpose();
-    for (Eigen::Index j = 0; j < a.size(); ++j) a[j] += noise(rng);
-    actions.row(r) = q_.ClipToBounds(a).transpose();
+    ExploreRow(actions, r, rng, noise);
   }
   return actions;
 }

@@ -425,12 +425,17 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   };
   nlohmann::json checkpoints_written = nlohmann::json::array();
   int checkpoint_failures = 0;
-  const auto write_checkpoint = [&](double wait_for_service_s) {
+  // A write request for the learner: every transition published so far must be in its buffer.
+  const auto write_request = [&] {
     msg::CheckpointRequest request;
     request.behaviour(experiment.train.behaviour);
     request.path(checkpoint_link);
-    request.ledger(make_ledger().dump());
     request.expect_transitions(published.load());
+    return request;
+  };
+  const auto write_checkpoint = [&](double wait_for_service_s) {
+    msg::CheckpointRequest request = write_request();
+    request.ledger(make_ledger().dump());
     const msg::CheckpointReply reply =
         CallLearner(*checkpointer, request, wait_for_service_s, learner_lost);
     checkpoints_written.push_back({{"seq", reply.seq()},
@@ -479,10 +484,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   uint64_t barriers = 0;
   nlohmann::json updates_at_barriers = nlohmann::json::array();
   const auto replay_barrier = [&] {  // the learner pays its debt; the next batch acts after it
-    msg::CheckpointRequest request;
-    request.behaviour(experiment.train.behaviour);
-    request.path(checkpoint_link);
-    request.expect_transitions(published.load());
+    msg::CheckpointRequest request = write_request();
     request.barrier(true);
     const msg::CheckpointReply reply = CallLearner(*checkpointer, request, 15.0, learner_lost);
     ++barriers;

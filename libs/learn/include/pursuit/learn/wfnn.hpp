@@ -125,6 +125,10 @@ class WfnnLearner final : public Policy {
   void CheckCompatible(int observation_size, int action_size) const;
 
  private:
+  bool Exploring() const;
+  // Adds `noise` (N(0, exploration_std)) drawn from `rng` to row r and clips it to the bounds.
+  void ExploreRow(Matrix& actions, Eigen::Index r, std::mt19937_64& rng,
+                  std::normal_distribution<double>& noise) const;
   void UpdateLocked(const ReplayTransition& t, WfnnTrainStats& stats);
   void PublishLocked();
 
