@@ -55,13 +55,17 @@ TEST(CliTrain, FiveServicesCompleteAnExperimentWithEveryTransitionAccountedFor) 
 // keyed by episode and step as well, a second run with the seed is the same run: the same
 // returns and, bit for bit, the same learner.
 TEST(CliTrain, SyncReplayWaitsForTheReplayDebtBetweenBatchesAndRepeatsARunExactly) {
+  // The second run also asks for a checkpoint every 6 episodes, in the middle of the second
+  // batch of 4: it is written at that batch's end instead, so the run stays the same.
   std::vector<nlohmann::json> reports;
   for (const char* name : {"train-sync-replay", "train-sync-replay-again"}) {
     const std::string out = FreshDir(name);
+    const std::string every = reports.empty() ? "20" : "6";
     const auto r = RunCommand(Bin("pursuit") + " train " + SourceDir() +
                               "/deploy/experiments/head-swing-wfnn.yaml --out " + out +
                               " --domain 199 --log-level warn --set train.episodes=12"
                               " --set train.sync_replay=true --set learner.replay_ratio=100"
+                              " --set train.checkpoint_every=" + every +
                               " --set eval.every=0 --set 'eval.scenarios=[]'");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     reports.push_back(ReadJson(out + "/report.json"));
@@ -73,6 +77,10 @@ TEST(CliTrain, SyncReplayWaitsForTheReplayDebtBetweenBatchesAndRepeatsARunExactl
   EXPECT_EQ(report["checkpoint"]["replay_updates"], 100 * 12 * 90);
   EXPECT_EQ(report["env_steps"], 12 * 90);
   EXPECT_EQ(report["transitions"]["duplicates_at_learners"], 0);
+  const auto& again = reports[1];
+  EXPECT_EQ(again["sync_replay"]["barriers"], 1);  // the checkpoint after 8 episodes is the other
+  EXPECT_EQ(again["checkpoints"]["written"][0]["episodes_done"], 8) << again.dump(2);
+  EXPECT_EQ(again["checkpoints"]["written"][0]["replay_updates"], 72000) << again.dump(2);
   EXPECT_EQ(reports[1]["episode_returns"], report["episode_returns"]);
   EXPECT_EQ(reports[1]["checkpoint"]["sha256"], report["checkpoint"]["sha256"]);
 }

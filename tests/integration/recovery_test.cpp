@@ -24,12 +24,14 @@ namespace {
 using services::ChildProcess;
 
 const std::string kExperiment = SourceDir() + "/deploy/experiments/head-static-wfnn.yaml";
-// 8 episodes of 450 steps, a checkpoint every 2; a replay ratio of 10 rather than the
-// experiment's 300, so that a learner's debt stays short under the sanitizers too.
+// 8 episodes of 450 steps in batches of 2, a checkpoint every 2 (with the experiment's
+// train.sync_replay a periodic checkpoint waits for the end of a batch); a replay ratio of 10
+// rather than the experiment's 300, so that a learner's debt stays short under the sanitizers.
 const std::vector<std::string> kShort{"--log-level", "info",
                                       "--set",       "learner.replay_ratio=10",
                                       "--set",       "eval.scenarios=[]",
                                       "--set",       "train.episodes=8",
+                                      "--set",       "train.episodes_per_batch=2",
                                       "--set",       "train.checkpoint_every=2",
                                       "--set",       "scenarios.head/static.episode_s=30"};
 

@@ -440,6 +440,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
         CallLearner(*checkpointer, request, wait_for_service_s, learner_lost);
     checkpoints_written.push_back({{"seq", reply.seq()},
                                    {"episodes_done", episodes_done},
+                                   {"replay_updates", reply.updates()},
                                    {"write_s", reply.seconds()}});
     return reply;
   };
@@ -542,6 +543,15 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   }
   hooks.enough = [&] { return (streaming && streamed_steps >= step_budget) || learner_lost(); };
 
+  const auto write_periodic_checkpoint = [&] {
+    try {
+      publish_held();  // the checkpoint holds every committed episode's experience
+      write_checkpoint(15.0);
+    } catch (const std::exception& e) {  // the run goes on; the next one may succeed
+      ++checkpoint_failures;
+      log->warn("periodic checkpoint after {} episodes not written: {}", episodes_done, e.what());
+    }
+  };
   const auto on_episode = [&](coord::CompletedEpisode&& ep) {
     ++episodes_done;
     const size_t steps = ep.transitions.size();
@@ -582,16 +592,13 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       batch_episodes = 0;
     }
     progress(static_cast<long>(episodes_done));
+    // With sync_replay the periodic checkpoint waits for the batch's end (below): written
+    // mid-batch it would make the learner train while the batch still acts.
     const int every = experiment.train.checkpoint_every;
-    if (checkpointer && every > 0 && episodes_done % static_cast<uint64_t>(every) == 0 &&
+    if (!sync_replay && checkpointer && every > 0 &&
+        episodes_done % static_cast<uint64_t>(every) == 0 &&
         episodes_done < static_cast<uint64_t>(episode_count) && !stop && !learner_lost()) {
-      try {
-        publish_held();  // the checkpoint holds every committed episode's experience
-        write_checkpoint(15.0);
-      } catch (const std::exception& e) {  // the run goes on; the next one may succeed
-        ++checkpoint_failures;
-        log->warn("periodic checkpoint after {} episodes not written: {}", episodes_done, e.what());
-      }
+      write_periodic_checkpoint();
     }
   };
 
@@ -638,6 +645,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     if (sync_replay) {
       end = std::min(end, begin + episodes_to_multiple(experiment.train.episodes_per_batch));
     }
+    const uint64_t done_before_part = episodes_done;
     runner.Run(std::vector<coord::EpisodeSpec>(specs.begin() + static_cast<long>(begin),
                                                specs.begin() + static_cast<long>(end)),
                on_episode, stop, hooks);
@@ -645,6 +653,15 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     begin = end;
     if (begin >= specs.size() || stop || learner_lost()) break;
     const bool evaluate = eval_every > 0 && episodes_done % static_cast<uint64_t>(eval_every) == 0;
+    // sync_replay: a periodic checkpoint falls due at the end of the batch in which the count of
+    // episodes passed a multiple of train.checkpoint_every.
+    const auto every = static_cast<uint64_t>(std::max(0, experiment.train.checkpoint_every));
+    const bool periodic = sync_replay && checkpointer && every > 0 &&
+                          episodes_done / every > done_before_part / every;
+    if (periodic && !evaluate) {
+      write_periodic_checkpoint();  // it pays the replay debt too
+      continue;
+    }
     try {
       if (evaluate) {
         evaluate_checkpoint(write_checkpoint(15.0).path());  // it pays the replay debt too
