@@ -38,11 +38,15 @@ struct Services {
   }
 };
 
-// Waits (up to about 30 s) until the simulator with `pid` on `domain` has stepped an episode.
+// Waits (up to 120 s) until the simulator with `pid` on `domain` has stepped an episode. Each
+// status query listens 1.5 s: a fresh participant must discover the services before it hears
+// their heartbeats (every 0.25 s). It used to listen 0.3 s: under the sanitizers, beside other
+// tests, 220 s of such queries never saw the simulator step in one CI run.
 bool SimulatorSteps(const std::string& domain, pid_t pid) {
-  for (int i = 0; i < 100; ++i) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < until) {
     const auto status =
-        RunCommand(Bin("pursuit") + " status --domain " + domain + " --json --wait 0.3");
+        RunCommand(Bin("pursuit") + " status --domain " + domain + " --json --wait 1.5");
     const auto start = status.output.find('[');
     if (start == std::string::npos) continue;
     for (const auto& s : nlohmann::json::parse(status.output.substr(start))) {
