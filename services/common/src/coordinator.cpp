@@ -543,16 +543,13 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   }
   hooks.enough = [&] { return (streaming && streamed_steps >= step_budget) || learner_lost(); };
 
-  // True when written; a failure is counted and logged, and the run goes on.
   const auto write_periodic_checkpoint = [&] {
     try {
       publish_held();  // the checkpoint holds every committed episode's experience
       write_checkpoint(15.0);
-      return true;
-    } catch (const std::exception& e) {  // the next one may succeed
+    } catch (const std::exception& e) {  // the run goes on; the next one may succeed
       ++checkpoint_failures;
       log->warn("periodic checkpoint after {} episodes not written: {}", episodes_done, e.what());
-      return false;
     }
   };
   const auto on_episode = [&](coord::CompletedEpisode&& ep) {
@@ -661,8 +658,10 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     const auto every = static_cast<uint64_t>(std::max(0, experiment.train.checkpoint_every));
     const bool periodic = sync_replay && checkpointer && every > 0 &&
                           episodes_done / every > done_before_part / every;
-    // Written, it has paid the replay debt too; if not, the barrier below still does.
-    if (periodic && !evaluate && write_periodic_checkpoint()) continue;
+    if (periodic && !evaluate) {
+      write_periodic_checkpoint();  // it pays the replay debt too
+      continue;
+    }
     try {
       if (evaluate) {
         evaluate_checkpoint(write_checkpoint(15.0).path());  // it pays the replay debt too
