@@ -607,10 +607,13 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   // outlives its lease), and train_s at each point leaves the pauses out.
   nlohmann::json eval_points = nlohmann::json::array();
   const auto evaluate_checkpoint = [&](const std::string& checkpoint_path) {
-    const core::Stopwatch pause;
+    // The pause is timed on the run's own clock from the instant the point is stamped, so the
+    // point's train_s can never exceed a train_s read later (a second stopwatch started a moment
+    // earlier could, by microseconds).
+    const double pause_began_s = wall.Seconds();
     nlohmann::json point = {{"episodes", episodes_done},
                             {"env_steps", env_steps},
-                            {"train_s", train_s_before + wall.Seconds() - paused_s}};
+                            {"train_s", train_s_before + pause_began_s - paused_s}};
     try {
       nlohmann::json result =
           RequestEvaluation(participant, id + "-curve", checkpoint_path, experiment.train.scenario,
@@ -627,7 +630,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
       point["error"] = e.what();
     }
     eval_points.push_back(point);
-    paused_s += pause.Seconds();
+    paused_s += wall.Seconds() - pause_began_s;
   };
   const int eval_every = experiment.eval.every;
   // The same readers for every part.
