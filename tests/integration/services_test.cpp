@@ -62,9 +62,13 @@ class BadActor {
   transport::Reader<msg::ObservationPubSubType> reader_;
 };
 
+// The waits below are generous because they only bound a failure: under the sanitizers, beside
+// other tests, heartbeats and service start-up can take seconds.
+constexpr double kPatienceS = 60.0;
+
 double WaitForCounter(const PeerDirectory& peers, const std::string& kind,
                       const std::string& counter, double at_least) {
-  const double until = core::MonotonicSeconds() + 5.0;
+  const double until = core::MonotonicSeconds() + kPatienceS;
   double value = -1.0;
   while (core::MonotonicSeconds() < until) {
     for (const auto& s : peers.Live(kind)) value = CounterValue(s, counter, -1.0);
@@ -72,6 +76,20 @@ double WaitForCounter(const PeerDirectory& peers, const std::string& kind,
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   return value;
+}
+
+// `pursuit status` on `domain`, asked again until its answer contains `needle` and `also` (the
+// services were just started and a fresh participant must discover them), or kPatienceS passes.
+testing::CommandResult StatusUntil(const std::string& domain, const std::string& flags,
+                                   const std::string& needle, const std::string& also = "") {
+  const double until = core::MonotonicSeconds() + kPatienceS;
+  for (;;) {
+    auto r = testing::RunCommand(Bin("pursuit") + " status --domain " + domain + flags +
+                                 " --wait 1.5");
+    const bool found = r.output.find(needle) != std::string::npos &&
+                       r.output.find(also) != std::string::npos;
+    if (found || core::MonotonicSeconds() > until) return r;
+  }
 }
 
 coord::EpisodeSpec ShortEpisode(uint64_t id) {
@@ -157,7 +175,7 @@ TEST(Services, OversizeAndMalformedFramesAreRefused) {
   msg::SensorFrame good = wrong_encoding;
   good.encoding("mono8");
   frames.Write(good);
-  const double until = core::MonotonicSeconds() + 5.0;
+  const double until = core::MonotonicSeconds() + kPatienceS;
   while (observations.load() == 0 && core::MonotonicSeconds() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -172,15 +190,20 @@ TEST(Services, PeersWithAnotherSchemaAreRefused) {
 
   transport::Participant p({153, "schema-test"});
   PeerDirectory peers(p);
+  // The impostor is refused as soon as it is discovered; wait for that, not for a fixed time.
+  const double until = core::MonotonicSeconds() + kPatienceS;
+  while (peers.Refused() == 0 && core::MonotonicSeconds() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
   try {
-    WaitForServices(peers, {"simulator"}, 4.0);
+    WaitForServices(peers, {"simulator"}, 1.0);
     FAIL() << "a simulator with another schema was accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("mismatched message schema"), std::string::npos)
         << e.what();
   }
   EXPECT_EQ(peers.Refused(), 1U);
-  const auto status = testing::RunCommand(Bin("pursuit") + " status --domain 153 --wait 1.5");
+  const auto status = StatusUntil("153", "", "SCHEMA MISMATCH");
   EXPECT_EQ(status.exit_code, 0);
   EXPECT_NE(status.output.find("SCHEMA MISMATCH (hash 0123456789abcdef)"), std::string::npos)
       << status.output;
@@ -192,7 +215,7 @@ TEST(Services, StatusListsLiveServiceProcesses) {
   ChildProcess sim({Bin("pursuit-simulator"), "--domain", "154", "--slots", "3"},
                    dir + "/sim.log");
   ChildProcess learner({Bin("pursuit-learner"), "--domain", "154"}, dir + "/learner.log");
-  const auto r = testing::RunCommand(Bin("pursuit") + " status --domain 154 --json --wait 2");
+  const auto r = StatusUntil("154", " --json", "\"learner\"", "\"simulator\"");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto json = nlohmann::json::parse(r.output.substr(r.output.find('[')));
   std::map<std::string, nlohmann::json> by_kind;
