@@ -13,7 +13,7 @@ namespace pursuit::transport {
 namespace {
 
 template <typename Pred>
-bool WaitUntil(Pred pred, double seconds = 5.0) {
+bool WaitUntil(Pred pred, double seconds = 30.0) {  // bounds only a failure
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (!pred()) {
     if (std::chrono::steady_clock::now() > until) return false;
@@ -67,10 +67,10 @@ TEST(Transport, RepliesReachOnlyTheirRequester) {
   });
   EvalRequester alice(client, "test/eval", "alice");
   EvalRequester bob(client, "test/eval", "bob");
-  ASSERT_TRUE(alice.WaitForService(std::chrono::seconds(5)));
-  ASSERT_TRUE(bob.WaitForService(std::chrono::seconds(5)));
+  ASSERT_TRUE(alice.WaitForService(std::chrono::seconds(30)));
+  ASSERT_TRUE(bob.WaitForService(std::chrono::seconds(30)));
   // Both reply readers matched on the replier's side too (one failed run under load lacked it).
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (replier.MatchedRequesters() < 2 && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
