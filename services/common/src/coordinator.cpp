@@ -543,6 +543,7 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   }
   hooks.enough = [&] { return (streaming && streamed_steps >= step_budget) || learner_lost(); };
 
+  const auto checkpoint_every = static_cast<uint64_t>(experiment.train.checkpoint_every);  // loader: >= 0
   const auto write_periodic_checkpoint = [&] {
     try {
       publish_held();  // the checkpoint holds every committed episode's experience
@@ -594,9 +595,8 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     progress(static_cast<long>(episodes_done));
     // With sync_replay the periodic checkpoint waits for the batch's end (below): written
     // mid-batch it would make the learner train while the batch still acts.
-    const int every = experiment.train.checkpoint_every;
-    if (!sync_replay && checkpointer && every > 0 &&
-        episodes_done % static_cast<uint64_t>(every) == 0 &&
+    if (!sync_replay && checkpointer && checkpoint_every > 0 &&
+        episodes_done % checkpoint_every == 0 &&
         episodes_done < static_cast<uint64_t>(episode_count) && !stop && !learner_lost()) {
       write_periodic_checkpoint();
     }
@@ -658,9 +658,8 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
     const bool evaluate = eval_every > 0 && episodes_done % static_cast<uint64_t>(eval_every) == 0;
     // sync_replay: a periodic checkpoint falls due at the end of the batch in which the count of
     // episodes passed a multiple of train.checkpoint_every.
-    const auto every = static_cast<uint64_t>(std::max(0, experiment.train.checkpoint_every));
-    const bool periodic = sync_replay && checkpointer && every > 0 &&
-                          episodes_done / every > done_before_part / every;
+    const bool periodic = sync_replay && checkpointer && checkpoint_every > 0 &&
+                          episodes_done / checkpoint_every > done_before_part / checkpoint_every;
     if (periodic && !evaluate) {
       write_periodic_checkpoint();  // it pays the replay debt too
       continue;
