@@ -43,17 +43,19 @@ struct Services {
 // their heartbeats (every 0.25 s). It used to listen 0.3 s: under the sanitizers, beside other
 // tests, 220 s of such queries never saw the simulator step in one CI run.
 bool SimulatorSteps(const std::string& domain, pid_t pid) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < until) {
-    const auto status =
-        RunCommand(Bin("pursuit") + " status --domain " + domain + " --json --wait 1.5");
-    const auto start = status.output.find('[');
-    if (start == std::string::npos) continue;
-    for (const auto& s : nlohmann::json::parse(status.output.substr(start))) {
-      if (s["pid"] == pid && s["counters"]["steps"].get<double>() > 0) return true;
-    }
-  }
-  return false;
+  bool stepped = false;
+  StatusUntil(
+      domain, "--json",
+      [&](const std::string& out) {
+        const auto start = out.find('[');
+        if (start == std::string::npos) return false;
+        for (const auto& s : nlohmann::json::parse(out.substr(start))) {
+          if (s["pid"] == pid && s["counters"]["steps"].get<double>() > 0) stepped = true;
+        }
+        return stepped;
+      },
+      120.0);
+  return stepped;
 }
 
 // Seconds since `start` when the train log first says `simulator` is gone (-1: never).

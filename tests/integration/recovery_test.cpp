@@ -40,16 +40,6 @@ std::vector<std::string> TrainArgs(std::vector<std::string> head) {
   return head;
 }
 
-template <typename Pred>
-bool WaitUntil(Pred pred, double seconds) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
-}
-
 // The pid in a learner log's "learner-<host>-<pid> hosting ..." line (0: none yet).
 pid_t LearnerPidInLog(const std::string& log) {
   const std::string text = ReadText(log);

@@ -78,20 +78,6 @@ double WaitForCounter(const PeerDirectory& peers, const std::string& kind,
   return value;
 }
 
-// `pursuit status` on `domain`, asked again until its answer contains `needle` and `also` (the
-// services were just started and a fresh participant must discover them), or kPatienceS passes.
-testing::CommandResult StatusUntil(const std::string& domain, const std::string& flags,
-                                   const std::string& needle, const std::string& also = "") {
-  const double until = core::MonotonicSeconds() + kPatienceS;
-  for (;;) {
-    auto r = testing::RunCommand(Bin("pursuit") + " status --domain " + domain + flags +
-                                 " --wait 1.5");
-    const bool found = r.output.find(needle) != std::string::npos &&
-                       r.output.find(also) != std::string::npos;
-    if (found || core::MonotonicSeconds() > until) return r;
-  }
-}
-
 coord::EpisodeSpec ShortEpisode(uint64_t id) {
   return {id, 1000 + id, "head/static", "episode_s: 1.0", "tpm"};
 }
@@ -175,10 +161,7 @@ TEST(Services, OversizeAndMalformedFramesAreRefused) {
   msg::SensorFrame good = wrong_encoding;
   good.encoding("mono8");
   frames.Write(good);
-  const double until = core::MonotonicSeconds() + kPatienceS;
-  while (observations.load() == 0 && core::MonotonicSeconds() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  testing::WaitUntil([&] { return observations.load() > 0; }, kPatienceS);
   EXPECT_EQ(observations.load(), 1);
 }
 
@@ -191,10 +174,7 @@ TEST(Services, PeersWithAnotherSchemaAreRefused) {
   transport::Participant p({153, "schema-test"});
   PeerDirectory peers(p);
   // The impostor is refused as soon as it is discovered; wait for that, not for a fixed time.
-  const double until = core::MonotonicSeconds() + kPatienceS;
-  while (peers.Refused() == 0 && core::MonotonicSeconds() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  testing::WaitUntil([&] { return peers.Refused() > 0; }, kPatienceS);
   try {
     WaitForServices(peers, {"simulator"}, 1.0);
     FAIL() << "a simulator with another schema was accepted";
@@ -203,7 +183,10 @@ TEST(Services, PeersWithAnotherSchemaAreRefused) {
         << e.what();
   }
   EXPECT_EQ(peers.Refused(), 1U);
-  const auto status = StatusUntil("153", "", "SCHEMA MISMATCH");
+  const auto status = testing::StatusUntil(
+      "153", "",
+      [](const std::string& out) { return out.find("SCHEMA MISMATCH") != std::string::npos; },
+      kPatienceS);
   EXPECT_EQ(status.exit_code, 0);
   EXPECT_NE(status.output.find("SCHEMA MISMATCH (hash 0123456789abcdef)"), std::string::npos)
       << status.output;
@@ -215,7 +198,13 @@ TEST(Services, StatusListsLiveServiceProcesses) {
   ChildProcess sim({Bin("pursuit-simulator"), "--domain", "154", "--slots", "3"},
                    dir + "/sim.log");
   ChildProcess learner({Bin("pursuit-learner"), "--domain", "154"}, dir + "/learner.log");
-  const auto r = StatusUntil("154", " --json", "\"learner\"", "\"simulator\"");
+  const auto r = testing::StatusUntil(
+      "154", "--json",
+      [](const std::string& out) {
+        return out.find("\"learner\"") != std::string::npos &&
+               out.find("\"simulator\"") != std::string::npos;
+      },
+      kPatienceS);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto json = nlohmann::json::parse(r.output.substr(r.output.find('[')));
   std::map<std::string, nlohmann::json> by_kind;

@@ -1,15 +1,17 @@
 #pragma once
 // Helpers for tests that run Pursuit's real binaries: run a command and capture its output and
-// exit code, and read text and JSON files.
+// exit code, read text and JSON files, and wait for something to happen.
 
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 
 namespace pursuit::testing {
 
@@ -31,6 +33,33 @@ inline CommandResult RunCommand(const std::string& command) {
   const int status = ::pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// Polls `pred` every 20 ms until it holds (true) or `seconds` pass (false). Give generous
+// limits: they only bound a failure, and under the sanitizers beside other tests discovery and
+// start-up can take seconds.
+template <typename Pred>
+bool WaitUntil(Pred pred, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+// `pursuit status --domain <domain> <flags> --wait 1.5`, asked again until `accept(output)` or
+// `seconds` pass; the last answer. Services just started must first be discovered by the fresh
+// participant of each query, which then hears their heartbeats (every 0.25 s).
+template <typename Accept>
+CommandResult StatusUntil(const std::string& domain, const std::string& flags, Accept accept,
+                          double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (;;) {
+    auto r = RunCommand(Bin("pursuit") + " status --domain " + domain + " " + flags +
+                        " --wait 1.5");
+    if (accept(r.output) || std::chrono::steady_clock::now() > until) return r;
+  }
 }
 
 inline nlohmann::json ReadJson(const std::string& path) {

@@ -8,19 +8,14 @@
 #include "pursuit/msg/evalPubSubTypes.h"
 #include "pursuit/msg/statusPubSubTypes.h"
 #include "pursuit/transport/request_reply.hpp"
+#include "test_support.hpp"
 
 namespace pursuit::transport {
 namespace {
 
-template <typename Pred>
-bool WaitUntil(Pred pred, double seconds = 30.0) {  // bounds only a failure
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
+using testing::WaitUntil;
+
+constexpr double kDiscoveryS = 30.0;  // bounds only a failure
 
 TEST(Transport, SamplesCrossParticipants) {
   Participant a({161, "a"});
@@ -33,11 +28,11 @@ TEST(Transport, SamplesCrossParticipants) {
                                                 ++got;
                                               });
   Writer<msg::ServiceStatusPubSubType> writer(a, "test/status", Purpose::kControl);
-  ASSERT_TRUE(WaitUntil([&] { return writer.MatchedReaders() == 1; }));
+  ASSERT_TRUE(WaitUntil([&] { return writer.MatchedReaders() == 1; }, kDiscoveryS));
   msg::ServiceStatus s;
   s.service_id("x-1");
   ASSERT_TRUE(writer.Write(s));
-  ASSERT_TRUE(WaitUntil([&] { return got.load() == 1; }));
+  ASSERT_TRUE(WaitUntil([&] { return got.load() == 1; }, kDiscoveryS));
   EXPECT_EQ(last_id, "x-1");
 }
 
@@ -51,7 +46,7 @@ TEST(Transport, LatchedSamplesReachLateJoiners) {
   std::atomic<int> got{0};
   Reader<msg::ServiceStatusPubSubType> reader(b, "test/latched", Purpose::kLatched,
                                               [&](msg::ServiceStatus&&) { ++got; });
-  EXPECT_TRUE(WaitUntil([&] { return got.load() == 1; }));
+  EXPECT_TRUE(WaitUntil([&] { return got.load() == 1; }, kDiscoveryS));
 }
 
 using EvalRequester = Requester<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>;
@@ -67,13 +62,10 @@ TEST(Transport, RepliesReachOnlyTheirRequester) {
   });
   EvalRequester alice(client, "test/eval", "alice");
   EvalRequester bob(client, "test/eval", "bob");
-  ASSERT_TRUE(alice.WaitForService(std::chrono::seconds(30)));
-  ASSERT_TRUE(bob.WaitForService(std::chrono::seconds(30)));
+  ASSERT_TRUE(alice.WaitForService(std::chrono::seconds(static_cast<int>(kDiscoveryS))));
+  ASSERT_TRUE(bob.WaitForService(std::chrono::seconds(static_cast<int>(kDiscoveryS))));
   // Both reply readers matched on the replier's side too (one failed run under load lacked it).
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (replier.MatchedRequesters() < 2 && std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  WaitUntil([&] { return replier.MatchedRequesters() >= 2; }, kDiscoveryS);
   ASSERT_EQ(replier.MatchedRequesters(), 2);
   msg::EvalRequest ra;
   ra.policy("tpm");
