@@ -58,9 +58,11 @@ std::string FreshRun(const std::string& name) {
 }
 
 // Once the local run in `out` has written its first checkpoint, kills its learner with SIGKILL;
-// the learner's pid, or 0 if none was found.
+// the learner's pid, or 0 if none was found. A checkpoint exists once the manifest lists it (the
+// store writes its parts, the ledger among them, first): waiting for the ledger part alone could
+// kill the learner before the manifest, leaving no checkpoint (one CI run).
 pid_t KillLearnerAfterFirstCheckpoint(const std::string& out) {
-  if (!WaitUntil([&] { return std::filesystem::exists(out + "/checkpoints/ckpt-000001.ledger"); },
+  if (!WaitUntil([&] { return std::filesystem::exists(out + "/checkpoints/MANIFEST.json"); },
                  120.0)) {
     return 0;
   }
