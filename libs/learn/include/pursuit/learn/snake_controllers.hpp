@@ -30,8 +30,8 @@
 // sharpest turn, so the side is reliable once the last |b| was below about 3). With
 // search_when_lost (the default) the controller turns at the sharpest radius (|b| = r_min) towards
 // the side of that mean (left when it is >= 0), i.e. it keeps turning the way it was turning when
-// the target left the image; otherwise it goes straight (b = 0). Measured (gain 0.25, 100 episodes,
-// seed 0): search 100 % on both tracks, straight 69 % on snake/train and 60 % on snake/eval.
+// the target left the image; otherwise it goes straight (b = 0). Success with and without the
+// search: docs/results/snake-ppo.md, "gait-steer baseline".
 
 #include "pursuit/learn/policy.hpp"
 
@@ -45,9 +45,8 @@ struct SnakeControllerConfig {
   int image_width = 32;    // one-hot values at the start of the observation
   double hfov_deg = 90.0;  // camera horizontal field of view
   // Desired path curvature per radian of bearing, 1/(m rad). Tuned with
-  // tests/bench/snake_baseline_bench on snake/train and snake/eval: 0.15-0.6 succeed in 96-100 %
-  // of episodes on both, 0.7 fails every snake/train episode (sharper turns slow the gait below
-  // the target's pace), 0.25 is in the middle of the plateau (figures in snake_controllers.cpp).
+  // tests/bench/snake_baseline_bench on both tracks: 0.25 is in the middle of the plateau of gains
+  // that succeed (figures: docs/results/snake-ppo.md, "gait-steer baseline").
   double steer_gain = 0.25;
   double module_length_m = 0.35;
   double bias_min_radius_m = 0.5;

@@ -1,12 +1,9 @@
 #pragma once
 // Configuration of the wire-fitted neural network Q-learner (WFNN, seeds 000 §II and 001 §3).
 // Defaults are for the active vision head of seed 000 (state: theta, theta_dot, x_px, dx_pxps,
-// visible; action: desired joint velocity; 15 Hz). They were checked on the simplified head model
-// of tests/unit/learn/wfnn_head_learning_test.cpp (static target within +-0.35 rad, 4,500 steps
-// of experience, 10 replayed updates per step, seeds 1-8); "head model: a / b px" below are the
-// mean greedy pixel errors (mean over seeds / worst seed) with only that field changed. With these
-// defaults: 4.1 / 5.6 px (seed 1 untrained 66 px, not moving 30 px, proportional controller 2.8
-// px).
+// visible; action: desired joint velocity; 15 Hz), checked on the simplified head model of
+// tests/unit/learn/wfnn_head_learning_test.cpp. What each field's alternatives gave there, and the
+// head experiments' own settings and studies: docs/results/head-wfnn.md.
 
 #include <cstdint>
 #include <string>
@@ -45,32 +42,28 @@ struct WfnnConfig {
   std::vector<double> state_scale = {0.7, 2.0, 80.0, 300.0, 1.0};
 
   // n wires (action, value) output by the network, 0.4 rad/s apart at start over +-1.6 rad/s.
-  // Head model: 5 wires -> 4.0 / 9.0 px.
   int wires = 9;
-  int hidden = 30;  // tanh hidden units of the one hidden layer; 20 -> 5.3 / 10.3 px
+  int hidden = 30;  // tanh hidden units of the one hidden layer
 
-  // Constant SGD step, one update per replayed transition. Head model: 0.005 -> 6.6 / 11.5 px,
-  // 0.02 -> 2.9 / 7.3 px (faster but less even across seeds).
+  // Constant SGD step, one update per replayed transition (the head experiments set 0.003 with
+  // 300 updates per transition: docs/decisions.md).
   double learning_rate = 0.01;
   // Discount per control step. 0.9 at 15 Hz is a 10-step (0.67 s) horizon: longer than a
   // fixation saccade (~0.3-0.5 s for a 0.5 rad error), short enough to learn in a few thousand
-  // steps. Head model: 0.8 -> 3.4 / 4.8 px, 0.95 -> 59 / 355 px (diverged on 2 of 8 seeds).
+  // steps.
   double gamma = 0.9;
-  // Wire-fitting c (eq. 2), in normalised action units^2 per value unit. Head model: 0.1 ->
-  // 15 / 51 px.
+  // Wire-fitting c (eq. 2), in normalised action units^2 per value unit.
   double smoothing = 0.01;
   double epsilon = 1e-6;  // wire-fitting eps (eq. 2)
 
   WfnnUpdate update = WfnnUpdate::kQ;
   // Advantage learning's k = advantage_k_per_second * control_period_s (k proportional to dt,
   // seed 001 §3.2); must give 0 < k <= 1 (k = 1 is Q-learning). 7.5/s gives k = 0.5 at 15 Hz.
-  // Head model with update: advantage: k = 0.5 -> 3.4 / 5.9 px; k = 0.2 (3/s) -> 15.5 / 17.6 px.
   double advantage_k_per_second = 7.5;
   double control_period_s = 1.0 / 15.0;
 
   // Exploration: Gaussian noise of this standard deviation (action units, rad/s) added to the
   // greedy action and clipped to the bounds. SetExploration(false) turns it off.
-  // Head model: 0.15 -> 7.2 / 12.7 px, 0.5 -> 5.3 / 7.8 px.
   double exploration_std = 0.3;
 
   int replay_capacity = 20000;  // transitions; ~22 minutes of experience at 15 Hz
@@ -78,7 +71,7 @@ struct WfnnConfig {
   // updates (each publish increments Version()).
   int publish_every = 50;
   // 0: bootstrap max_u' Q(x', u') from the learner's own current weights (as in the seeds).
-  // N > 0: from a target copy refreshed every N updates (head model, 200: 3.1 / 4.4 px).
+  // N > 0: from a target copy refreshed every N updates.
   int target_sync_every = 0;
 
   uint64_t seed = 1;  // weights init, replay sampling and exploration noise

@@ -72,14 +72,10 @@ struct SnakeRobotConfig {
 //   offset(b) = module_length_m / b                                   for |b| >= bias_min_radius_m
 //   offset(b) = module_length_m * b / bias_min_radius_m^2             for |b| <  bias_min_radius_m
 // i.e. continuous and odd, largest at |b| = bias_min_radius_m and 0 at b = 0 (straight ahead, so
-// a policy's mean action of 0 goes straight). Measured path radii (snake_env_test, TurningRadius,
-// after 5 s of gait, circle fit over 10 s): |b| = 0.5 and 1 both about 0.6 m (the body curls near
-// its joint limits, turning on the spot), 2 -> about 2.0 m, 5 -> about 6 m, 10 -> about 8-11 m;
-// b > 0 turns left (counter-clockwise). So |b| is roughly the turning radius in metres from 2 up.
-// How the head joint (joint 0) is set after eq. 3.3. Measured with Table 3.1's gait, b = 0
-// (snake_env_test, HeadCorrection: swing of the head link's yaw about its running mean over one
-// gait period, 5 s of steady gait, 3 seeds): kNone 44 deg, kJointMean 43 deg, kBodyMeanHeading
-// 8.5 deg.
+// a policy's mean action of 0 goes straight). b > 0 turns left; |b| is roughly the turning radius
+// in metres from 2 up (measured radii: docs/results/snake-ppo.md, "Snake world").
+// How the head joint (joint 0) is set after eq. 3.3 (each option's measured head swing:
+// docs/results/snake-ppo.md, "Snake world").
 enum class SnakeHeadCorrection {
   kNone,             // theta_0 from eqs. 3.1-3.3 like every other joint
   kJointMean,        // theta_0 = -mean(theta_1 .. theta_{K-1}): the literal reading, barely helps
@@ -104,9 +100,8 @@ struct SlitheringGaitConfig {
   double min_amplitude_scale = 0.0;
   double max_amplitude_scale = 1.5;
   // Scale change per unit of action: frequency_scale = 1 + scale_action_gain * action[1] (and the
-  // same for the amplitude). With gain 1 PPO's initial exploration (std 1 per action) spans the
-  // whole range of both scales on most steps, and the agent learned half as fast as the indirect
-  // one; 0.1 lets it start near Table 3.1's gait and move away as it learns (README, snake).
+  // same for the amplitude). 0.1 keeps PPO's initial exploration (std 1 per action) near Table
+  // 3.1's gait; why not 1: docs/results/snake-ppo.md.
   double scale_action_gain = 0.1;
 };
 
