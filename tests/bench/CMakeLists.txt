@@ -1,4 +1,4 @@
-# Benchmarks: run by name, they print their figures (README "Performance" quotes them).
+# Benchmarks: run by name, they print their figures (docs/results/*.md quote them).
 add_executable(pursuit_head_pipeline_bench head_pipeline_bench.cpp)
 target_link_libraries(pursuit_head_pipeline_bench PRIVATE pursuit::services pursuit::warnings)
 add_dependencies(pursuit_head_pipeline_bench pursuit)
@@ -28,3 +28,15 @@ target_link_libraries(pursuit_wfnn_checkpoint_bench PRIVATE pursuit::learn pursu
 add_executable(pursuit_wfnn_head_study wfnn_head_study.cpp)
 target_link_libraries(pursuit_wfnn_head_study PRIVATE pursuit::services CLI11::CLI11
   pursuit::warnings)
+
+# Simulated worlds: head render and step, snake step, physics and ray cast, per frame or step.
+# White-box (private classes of libs/sim/src), like the sim unit tests.
+add_executable(pursuit_sim_bench sim_step_bench.cpp)
+target_include_directories(pursuit_sim_bench PRIVATE ${PROJECT_SOURCE_DIR}/libs/sim/src)
+target_link_libraries(pursuit_sim_bench PRIVATE pursuit::sim PkgConfig::ODE opencv_core
+  benchmark::benchmark pursuit::warnings)
+
+# Head template tracking: matchTemplate in the search window and over the frame, Track().
+add_executable(pursuit_tracker_bench template_tracker_bench.cpp)
+target_link_libraries(pursuit_tracker_bench PRIVATE pursuit::perception opencv_core
+  opencv_imgproc benchmark::benchmark pursuit::warnings)

@@ -3,9 +3,6 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include <chrono>
-#include <cstdio>
-
 #include "pursuit/perception/bullseye.hpp"
 #include "scene.hpp"
 
@@ -220,44 +217,6 @@ TEST(TemplateTracker, ColourInputIsConverted) {
   const TrackResult r = tracker.Track(bgr);
   ASSERT_TRUE(r.found);
   EXPECT_NEAR(r.x_px, 70.4, 0.5);
-}
-
-// Reported, not asserted: the cost of a window search against a full-frame search.
-TEST(TemplateTracker, ReportsWindowVersusFullFrameTiming) {
-  using Clock = std::chrono::steady_clock;
-  constexpr int kIterations = 300;
-  const cv::Mat frame = Frame(kCols, kRows, {Target{80.0, 60.0, 16}}, 900);
-  const cv::Mat templ = MakeBullseyeTemplate(16);
-  cv::Mat result;
-  const auto time_us = [&](const cv::Mat& image) {
-    cv::matchTemplate(image, templ, result, cv::TM_CCOEFF_NORMED);  // warm-up
-    const auto start = Clock::now();
-    for (int i = 0; i < kIterations; ++i) {
-      cv::matchTemplate(image, templ, result, cv::TM_CCOEFF_NORMED);
-    }
-    return std::chrono::duration<double, std::micro>(Clock::now() - start).count() / kIterations;
-  };
-  const double window_us = time_us(frame(cv::Rect(56, 36, 48, 48)));
-  const double full_us = time_us(frame);
-
-  TemplateTracker tracker = MakeTracker();
-  tracker.Track(frame);
-  auto start = Clock::now();
-  for (int i = 0; i < kIterations; ++i) tracker.Track(frame);
-  const double track_window_us =
-      std::chrono::duration<double, std::micro>(Clock::now() - start).count() / kIterations;
-  start = Clock::now();
-  for (int i = 0; i < kIterations; ++i) {
-    tracker.Reset();
-    tracker.Track(frame);
-  }
-  const double track_full_us =
-      std::chrono::duration<double, std::micro>(Clock::now() - start).count() / kIterations;
-  std::printf(
-      "[ timing   ] matchTemplate TM_CCOEFF_NORMED 16x16: 48x48 window %.1f us, %dx%d frame "
-      "%.1f us; Track() window %.1f us, full-frame %.1f us\n",
-      window_us, kCols, kRows, full_us, track_window_us, track_full_us);
-  EXPECT_GT(full_us, 0.0);
 }
 
 }  // namespace

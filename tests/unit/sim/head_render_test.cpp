@@ -1,14 +1,12 @@
-// The camera image: geometry of the bullseyes, the board, noise and determinism.
+// The camera image: geometry of the bullseyes, the board, noise and determinism (its cost per
+// frame: tests/bench/sim_step_bench.cpp).
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <vector>
 
-#include "head_camera.hpp"
 #include "pursuit/sim/head_env.hpp"
 #include "sim_test_util.hpp"
 
@@ -147,35 +145,6 @@ TEST(HeadRender, NoiseHasTheConfiguredSpread) {
   cv::meanStdDev(noisy_f - diff, mean, stddev);
   EXPECT_NEAR(mean[0], 0.0, 0.3);
   EXPECT_NEAR(stddev[0], 6.0, 0.5);
-}
-
-TEST(HeadRender, TimingReport) {
-  const HeadScenarioConfig c = DefaultHeadScenario("head/swing");
-  HeadCamera camera(c.camera, c.board, c.target_radius_m);
-  cv::RNG rng(5);
-  const Vec3 target{0.1, 0.0, 0.64};
-  constexpr int kFrames = 2000;
-  double checksum = 0.0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < kFrames; ++k) {
-    cv::Mat image = camera.RenderClean(0.3 * std::sin(k * 0.01), std::span<const Vec3>(&target, 1));
-    camera.AddNoise(image, rng);
-    checksum += image.at<uint8_t>(60, 80);
-  }
-  const auto t1 = std::chrono::steady_clock::now();
-  HeadEnv env(c);
-  constexpr int kSteps = 1000;
-  for (int k = 0; k < kSteps; ++k) {
-    if (k % env.MaxSteps() == 0) env.Reset(static_cast<uint64_t>(k));
-    Step(env, 0.5 * std::sin(k * 0.05));
-  }
-  const auto t2 = std::chrono::steady_clock::now();
-  const double render_us = std::chrono::duration<double, std::micro>(t1 - t0).count() / kFrames;
-  const double step_us = std::chrono::duration<double, std::micro>(t2 - t1).count() / kSteps;
-  std::printf("head render %.1f us/frame (160x120, with noise); HeadEnv::Step %.1f us "
-              "(physics + render) [checksum %.0f]\n",
-              render_us, step_us, checksum);
-  SUCCEED();
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 // SnakeEnv: the gait's speed and turning radii in the physics, head correction, reward and
-// failure rules, action decoding and validation, proprioception, cost per control step.
+// failure rules, action decoding and validation, proprioception (cost per control step:
+// tests/bench/sim_step_bench.cpp).
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -15,8 +15,6 @@
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/sim/snake_env.hpp"
-#include "snake_camera.hpp"
-#include "snake_world.hpp"
 #include "sim_test_util.hpp"
 
 namespace pursuit::sim {
@@ -398,33 +396,6 @@ TEST(SnakeEnv, ResetIsDeterministicPerSeed) {
   EXPECT_EQ(run(5), first);
   EXPECT_NE(run(6), first);  // another track and solver order
   EXPECT_EQ(env.Reading().step, 300);
-}
-
-TEST(SnakeEnv, CostPerControlStep) {
-  SnakeEnv env(DefaultSnakeScenario("snake/train"));
-  const double a[1] = {0.0};
-  constexpr int kSteps = 400;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < kSteps; ++k) env.Step(a);
-  const auto t1 = std::chrono::steady_clock::now();
-  // The physics alone, white-box.
-  SnakeWorld world(SnakeRobotConfig{});
-  std::vector<double> targets(8, 0.3);
-  const auto t2 = std::chrono::steady_clock::now();
-  for (int k = 0; k < kSteps * 4; ++k) world.Substep(targets);
-  const auto t3 = std::chrono::steady_clock::now();
-  SnakeCamera camera(SnakeCameraConfig{}, 0.5);
-  cv::Mat image;
-  const auto t4 = std::chrono::steady_clock::now();
-  for (int k = 0; k < kSteps; ++k) camera.Render(world.HeadPose(), {6.0, 0.0, 0.5}, image);
-  const auto t5 = std::chrono::steady_clock::now();
-  auto us = [](auto from, auto to) {
-    return std::chrono::duration<double, std::micro>(to - from).count() / kSteps;
-  };
-  std::printf("[ snake    ] cost per 50 ms control step: %.1f us (ODE 4 QuickSteps %.1f us, "
-              "32x32 ray cast %.1f us)\n",
-              us(t0, t1), us(t2, t3), us(t4, t5));
-  EXPECT_EQ(env.Reading().step, kSteps);
 }
 
 }  // namespace
