@@ -24,9 +24,9 @@ if(PURSUIT_BUILD_TESTS)
   enable_testing()
 endif()
 
-# Order matters: libraries first, then the generated messages, transport and services.
-foreach(dir libs/core libs/sim libs/perception libs/learn libs/eval libs/coord idl libs/transport
-            services)
+# Order matters: libraries first, then the robots, the generated messages, transport and services.
+foreach(dir libs/core libs/sim libs/perception libs/learn libs/eval libs/coord robots idl
+            libs/transport services)
   if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     message(FATAL_ERROR "${dir}/CMakeLists.txt is missing")
   endif()

@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "help_text.hpp"
 #include "pursuit/coord/run_directory.hpp"
 #include "pursuit/core/atomic_file.hpp"
 #include "pursuit/core/errors.hpp"
@@ -10,21 +11,15 @@
 #include "pursuit/services/coordinator.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/report.hpp"
-#include "pursuit/services/snake_scenario.hpp"
-#include "pursuit/services/snake_trace.hpp"
 #include "pursuit/services/status_board.hpp"
-#include "pursuit/sim/head_config.hpp"
+#include "pursuit/robots/policies.hpp"
+#include "pursuit/robots/registry.hpp"
 
 namespace pursuit::cli {
 
 void AddEvalOptions(CLI::App& cmd, EvalArgs& args) {
-  cmd.add_option("--policy", args.policy,
-                 "built-in controller (tpm, proportional for the head; gait-steer for the snake; "
-                 "wfnn, ppo = untrained) or checkpoint path")
-      ->required();
-  cmd.add_option("--scenario", args.scenario,
-                 "scenario name (head/static, head/swing, snake/train, snake/eval)")
-      ->required();
+  cmd.add_option("--policy", args.policy, PolicyHelp())->required();
+  cmd.add_option("--scenario", args.scenario, ScenarioHelp())->required();
   cmd.add_option("--episodes", args.episodes, "episodes per repeat")->check(CLI::Range(1, 1000000));
   cmd.add_option("--repeats", args.repeats, "independent repeats (success_std is over these)")
       ->check(CLI::Range(1, 1000));
@@ -47,20 +42,16 @@ int RunEval(EvalArgs& args) {
   return services::GuardedMain("pursuit eval", [&] {
     core::SetupLogging(args.flags.log_level);
     // Check names here, before any process starts, with the accepted values in the message.
-    bool known = false;
-    for (const auto& s : services::KnownScenarios()) known = known || s == args.scenario;
-    if (!known) {
-      throw core::UsageError("unknown scenario '" + args.scenario + "'; known scenarios: " +
-                             core::JoinNames(services::KnownScenarios()));
-    }
+    const robots::Robot& robot = robots::Robots().ForScenario(args.scenario);
     std::string overrides;
     if (!args.experiment.empty()) {
       overrides = services::ScenarioOverrides(
           services::LoadExperiment(args.experiment, args.sets), args.scenario);
     }
-    const services::ScenarioShape shape =
-        services::ShapeOfScenario(args.scenario, overrides, "scenario overrides");
-    learn::LoadPolicy(args.policy, shape.options, shape.observation_size, shape.action_size);
+    // A policy that cannot act in the scenario is refused here, before any process starts.
+    robots::MakePolicy(args.policy,
+                       *robot.Build(args.scenario, overrides, "scenario overrides"),
+                       robots::Robots());
 
     std::string out = args.out;
     if (out.empty()) {
@@ -90,12 +81,11 @@ int RunEval(EvalArgs& args) {
         3600.0);
     core::WriteFileAtomic(out, result.dump(2) + "\n");
     std::vector<std::string> pictures;
-    if (services::IsSnakeScenario(args.scenario) && result.contains("trace")) {
-      // The first episode as a trajectory plot and a video, beside the stored answer.
-      const std::string prefix = out.substr(0, out.size() - (out.size() > 5 && out.ends_with(".json") ? 5 : 0)) + ".";
-      pictures = services::WriteSnakeTraceFiles(prefix, args.policy + " on " + args.scenario,
-                                                 services::SnakeTraceFromJson(result["trace"]),
-                                                 20.0);
+    if (result.contains("trace") && !result["trace"].is_null()) {
+      // The first episode's plots (and video, for robots that film it), beside the answer.
+      const std::string stem = out.ends_with(".json") ? out.substr(0, out.size() - 5) : out;
+      pictures = robot.WriteTraceFiles(stem + ".", args.policy + " on " + args.scenario,
+                                       result["trace"]);
     }
     result.erase("trace");
     if (args.json) {

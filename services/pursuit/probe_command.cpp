@@ -2,13 +2,14 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "help_text.hpp"
 #include "pursuit/coord/run_directory.hpp"
 #include "pursuit/core/atomic_file.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/eval/plot.hpp"
-#include "pursuit/learn/head_controllers.hpp"
-#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/robots/policies.hpp"
+#include "pursuit/robots/registry.hpp"
 #include "pursuit/msg/evalPubSubTypes.h"
 #include "pursuit/services/child_process.hpp"
 #include "pursuit/services/coordinator.hpp"
@@ -19,18 +20,14 @@
 
 namespace pursuit::cli {
 
-namespace {
-const std::vector<std::string> kProbes{"joint-position", "target-position"};
-}  // namespace
-
 void AddProbeOptions(CLI::App& cmd, ProbeArgs& args) {
   cmd.add_option("--policy", args.policy, "checkpoint path or built-in controller")->required();
-  cmd.add_option("--probe", args.probe, "joint-position (Fig. 11) or target-position (Fig. 12)")
-      ->required();
+  cmd.add_option("--probe", args.probe, ProbeHelp())->required();
   cmd.add_flag("--json", args.json, "print the answer as JSON (with the sampled curve)");
   cmd.add_flag("--attach", args.attach, "use the evaluator already on --domain");
   cmd.add_option("--experiment", args.experiment,
-                 "take the head/swing scenario's overrides (pendulum, camera) from this experiment");
+                 "take the probe scenario's overrides (e.g. pendulum, camera) from this "
+                 "experiment");
   cmd.add_option("--set", args.sets, "override a key of the experiment (with --experiment)");
   cmd.add_option("--out", args.out,
                  "where to store the answer (default: runs/probes/<probe>-<time>.json, plot beside)");
@@ -41,18 +38,20 @@ void AddProbeOptions(CLI::App& cmd, ProbeArgs& args) {
 int RunProbe(ProbeArgs& args) {
   return services::GuardedMain("pursuit probe", [&] {
     core::SetupLogging(args.flags.log_level);
-    bool known = false;
-    for (const auto& p : kProbes) known = known || p == args.probe;
-    if (!known) {
-      throw core::UsageError("--probe " + args.probe +
-                             ": unknown probe; known probes: " + core::JoinNames(kProbes));
+    const robots::Robot* robot = robots::Robots().FindForProbe(args.probe);
+    if (robot == nullptr) {
+      throw core::UsageError("--probe " + args.probe + ": unknown probe; known probes: " +
+                             core::JoinNames(robots::Robots().Probes()));
     }
-    learn::LoadPolicy(args.policy, {}, learn::kHeadObservationSize, 1);  // clear error first
     std::string overrides;
     if (!args.experiment.empty()) {
       overrides = services::ScenarioOverrides(
-          services::LoadExperiment(args.experiment, args.sets), "head/swing");
+          services::LoadExperiment(args.experiment, args.sets), robot->ProbeScenario());
     }
+    // A policy that cannot act in the probe's scenario is refused before any process starts.
+    robots::MakePolicy(args.policy,
+                       *robot->Build(robot->ProbeScenario(), overrides, "scenario overrides"),
+                       robots::Robots());
     const std::string out =
         args.out.empty() ? coord::DefaultRunPath("probes/" + args.probe) + ".json" : args.out;
     const auto parent = std::filesystem::path(out).parent_path();

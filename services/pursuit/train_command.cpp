@@ -44,9 +44,10 @@ nlohmann::json RunSurvivingLearnerLoss(transport::Participant& participant,
     } catch (const services::LearnerLost& lost) {
       const std::string how = "; continue it with: pursuit train --resume " + run.Path();
       if (stop) throw;
-      if (experiment.train.behaviour != "wfnn") {
+      if (!services::IsReplayingBehaviour(experiment.train.behaviour)) {
         throw std::runtime_error(std::string(lost.what()) + "; a " + experiment.train.behaviour +
-                                 " run cannot continue without it (continuing supports wfnn)");
+                                 " run cannot continue without it (continuing supports " +
+                                 services::ReplayingLearners() + ")");
       }
       if (!learners_come_back) {
         throw std::runtime_error(std::string(lost.what()) +
@@ -121,9 +122,10 @@ int RunTrain(TrainArgs& args) {
     }
     const services::Experiment experiment = services::LoadExperiment(experiment_file, args.sets);
     if (resume) {
-      if (experiment.train.behaviour != "wfnn") {
+      if (!services::IsReplayingBehaviour(experiment.train.behaviour)) {
         throw core::UsageError("--resume " + args.resume + ": the run trains " +
-                               experiment.train.behaviour + "; resuming supports wfnn runs");
+                               experiment.train.behaviour + "; resuming supports " +
+                               services::ReplayingLearners() + " runs");
       }
       point = services::LoadResumePoint(args.resume);
       point->started_at = started;

@@ -47,7 +47,8 @@
 #include "pursuit/perception/head_features.hpp"
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
-#include "pursuit/services/head_probe.hpp"
+#include "pursuit/robots/head/head_probe.hpp"
+#include "pursuit/robots/head/head_scenario.hpp"
 #include "pursuit/sim/head_env.hpp"
 
 namespace {
@@ -116,9 +117,9 @@ std::vector<Episode> RunEpisodes(const sim::HeadScenarioConfig& config,
       t.visible.push_back(next[4] > 0.5 ? 1 : 0);
       t.action.push_back(a);
       const sim::NamedValues truth = e.env->GroundTruth();
-      t.target_bearing.push_back(services::Lookup(truth, "target_bearing_rad", 0.0));
-      t.true_x_px.push_back(services::Lookup(truth, "target_x_px", 0.0));
-      t.in_view.push_back(services::Lookup(truth, "in_view", 0.0) > 0.5 ? 1 : 0);
+      t.target_bearing.push_back(coord::Lookup(truth, "target_bearing_rad", 0.0));
+      t.true_x_px.push_back(coord::Lookup(truth, "target_x_px", 0.0));
+      t.in_view.push_back(coord::Lookup(truth, "in_view", 0.0) > 0.5 ? 1 : 0);
       e.obs = next;
       if (out.terminated || out.truncated) e.active = false;
     }
@@ -151,7 +152,8 @@ class LinearHeadController final : public learn::Policy {
 
 std::unique_ptr<learn::Policy> MakeBaseline(const std::string& spec,
                                             const sim::HeadScenarioConfig& scenario) {
-  const auto options = services::HeadPolicyOptions(scenario);
+  learn::PolicyOptions options;
+  options.head = robots::head::HeadCalibration(scenario);
   if (spec.rfind("linear:", 0) != 0) return learn::MakePolicy(spec, options);
   std::vector<double> c;
   std::stringstream in(spec.substr(7));
@@ -300,7 +302,7 @@ int main(int argc, char** argv) {
     if (seeds.empty()) seeds.push_back(experiment.seed);
     if (eval_episodes <= 0) eval_episodes = experiment.eval.episodes;
     const auto scenario = [&](const std::string& name) {
-      return services::BuildHeadScenario(name, services::ScenarioOverrides(experiment, name),
+      return robots::head::BuildHeadScenario(name, services::ScenarioOverrides(experiment, name),
                                          experiment_file);
     };
     const auto train_config = scenario(experiment.train.scenario);
@@ -385,7 +387,7 @@ int main(int argc, char** argv) {
         PrintQCheck(q_check.c_str(), *reference, wfnn, config, eval_config, check_seeds);
         PrintQCheck("greedy WFNN", wfnn, wfnn, config, eval_config, check_seeds);
       }
-      const auto probe = services::RunHeadProbe(wfnn, "joint-position", swing_config);
+      const auto probe = robots::head::RunHeadProbe(wfnn, "joint-position", swing_config);
       const auto fit = [&](const char* key) {
         return probe.at(key).is_number() ? probe.at(key).get<double>() : std::nan("");
       };

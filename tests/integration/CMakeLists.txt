@@ -3,6 +3,11 @@ pursuit_add_gtest(pursuit_in_process_tests LABEL integration
   SOURCES in_process_pipeline_test.cpp
   LIBS pursuit::services)
 
+# A robot registered from the test tree, through services hosted in this process.
+pursuit_add_gtest(pursuit_robot_plugin_test LABEL integration TIMEOUT 300
+  SOURCES robot_plugin_test.cpp
+  LIBS pursuit::services)
+
 set(cli_tests cli_train_test cli_bad_input_test services_test transport_test fault_test
   resume_test recovery_test)
 foreach(t IN LISTS cli_tests)

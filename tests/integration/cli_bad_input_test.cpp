@@ -84,12 +84,65 @@ TEST(CliBadInput, BehaviourOfTheOtherRobotIsRefused) {
                               "name: x\ntrain: {scenario: snake/train, behaviour: wfnn}\n");
   auto r = Train(path);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("train.behaviour: wfnn learns the head scenarios only"),
+  EXPECT_NE(r.output.find("train.behaviour: wfnn cannot act in scenario snake/train: "
+                          "learner.wfnn.state_scale and state_offset have 5 and 5 values, but "
+                          "the scenario observes 49"),
             std::string::npos)
       << r.output;
-  r = Train(SourceDir() + "/deploy/experiments/head-tpm.yaml", "--set train.behaviour=ppo");
+  r = Train(SourceDir() + "/deploy/experiments/head-tpm.yaml",
+            "--set train.behaviour=gait-steer");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("ppo acts in the snake scenarios only"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("train.behaviour: policy gait-steer is a baseline of the snake and "
+                          "cannot act in scenario head/swing"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(CliBadInput, BaselineThatCannotActInTheScenarioIsRefusedBeforeAnyEpisode) {
+  // The snake's gait-steer steers the gait's bias: a direct-mode scenario has no bias to steer.
+  const std::string direct = SourceDir() + "/deploy/experiments/snake-direct.yaml";
+  auto r = RunCommand(Bin("pursuit") + " eval --policy gait-steer --scenario snake/train " +
+                      "--experiment " + direct + " --episodes 1 --domain 143");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("policy gait-steer steers the gait's bias and cannot act in scenario "
+                          "snake/train, whose mode is direct"),
+            std::string::npos)
+      << r.output;
+  r = Train(direct, "--set 'eval.policies=[ppo, gait-steer]'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("eval.policies: policy gait-steer steers the gait's bias"),
+            std::string::npos)
+      << r.output;
+  r = Train(direct, "--set train.behaviour=gait-steer");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("train.behaviour: policy gait-steer steers"), std::string::npos)
+      << r.output;
+  // A head baseline for a snake scenario, and a snake one for the head.
+  r = RunCommand(Bin("pursuit") + " eval --policy tpm --scenario snake/eval --episodes 1 " +
+                 "--domain 143");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("policy tpm is a baseline of the head and cannot act in scenario "
+                          "snake/eval"),
+            std::string::npos)
+      << r.output;
+  r = RunCommand(Bin("pursuit") + " probe --policy gait-steer --probe joint-position " +
+                 "--domain 143");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("policy gait-steer is a baseline of the snake and cannot act in "
+                          "scenario head/swing"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(CliBadInput, TrainScenarioIsRequired) {
+  const auto path = WriteFile(FreshDir("no-scenario") + "/bad.yaml",
+                              "name: x\ntrain: {behaviour: tpm}\n");
+  const auto r = Train(path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("train.scenario: required; known scenarios: head/static, head/swing, "
+                          "snake/train, snake/eval"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(CliBadInput, EvalEveryNeedsAWfnnRun) {

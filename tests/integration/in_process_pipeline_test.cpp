@@ -7,10 +7,19 @@
 
 #include "pursuit/learn/head_controllers.hpp"
 #include "pursuit/perception/head_features.hpp"
+#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/robots/head/head_scenario.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/sim/head_env.hpp"
 
 namespace pursuit {
+
+// The hand-coded head controllers' calibration for `config`.
+learn::PolicyOptions HeadOptions(const sim::HeadScenarioConfig& config) {
+  learn::PolicyOptions options;
+  options.head = pursuit::robots::head::HeadCalibration(config);
+  return options;
+}
 namespace {
 
 struct EpisodeStats {
@@ -22,10 +31,10 @@ struct EpisodeStats {
 
 EpisodeStats RunEpisode(const std::string& scenario, const std::string& policy_name,
                         uint64_t seed) {
-  const auto config = services::BuildHeadScenario(scenario, "", "test");
+  const auto config = robots::head::BuildHeadScenario(scenario, "", "test");
   sim::HeadEnv env(config);
   perception::HeadFeatureExtractor features(perception::HeadFeatureConfig{});
-  auto policy = learn::MakePolicy(policy_name, services::HeadPolicyOptions(config));
+  auto policy = learn::MakePolicy(policy_name, HeadOptions(config));
   env.Reset(seed);
   EpisodeStats stats;
   for (int t = 0; t < env.MaxSteps(); ++t) {

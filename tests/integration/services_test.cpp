@@ -138,6 +138,7 @@ TEST(Services, OversizeAndMalformedFramesAreRefused) {
 
   msg::SensorFrame oversize;
   oversize.env_id(9);
+  oversize.robot("head");
   oversize.encoding("mono8");
   oversize.width(5000);
   oversize.height(2);
@@ -153,8 +154,15 @@ TEST(Services, OversizeAndMalformedFramesAreRefused) {
   wrong_encoding.encoding("rgb8");
   wrong_encoding.data(std::vector<uint8_t>(160 * 120, 0));
   frames.Write(wrong_encoding);
+  msg::SensorFrame no_robot = wrong_encoding;
+  no_robot.encoding("mono8");
+  no_robot.robot("");
+  frames.Write(no_robot);
+  msg::SensorFrame unknown_robot = no_robot;
+  unknown_robot.robot("submarine");
+  frames.Write(unknown_robot);
 
-  EXPECT_EQ(WaitForCounter(peers, "perception", "refused_frames", 3), 3);
+  EXPECT_EQ(WaitForCounter(peers, "perception", "refused_frames", 5), 5);
   EXPECT_EQ(observations.load(), 0);
 
   // A well-formed frame still gets its observation.

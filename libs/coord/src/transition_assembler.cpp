@@ -2,6 +2,13 @@
 
 namespace pursuit::coord {
 
+double Lookup(const NamedValues& values, const std::string& name, double fallback) {
+  for (const auto& [n, v] : values) {
+    if (n == name) return v;
+  }
+  return fallback;
+}
+
 void TransitionAssembler::Expect(const EpisodeKey& key, uint32_t env_id) {
   open_[key].env_id = env_id;
 }

@@ -1,10 +1,9 @@
 #include "pursuit/learn/policy_registry.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "pursuit/core/errors.hpp"
+#include "pursuit/learn/learners.hpp"
 #include "pursuit/learn/ppo_learner.hpp"
 #include "pursuit/learn/wfnn.hpp"
 
@@ -40,35 +39,6 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, const PolicyOptions&
                          "'; known policies: " + core::JoinNames(BuiltInPolicies()));
 }
 
-namespace {
-
-std::string Plural(int n, const char* noun) {
-  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
-}
-
-std::unique_ptr<Policy> LoadPpo(const std::string& spec, const std::string& data,
-                                int observation_size, int action_size) {
-  std::istringstream in(data);
-  std::unique_ptr<PpoLearner> learner;
-  try {
-    learner = PpoLearner::Load(in);
-  } catch (const core::UsageError& e) {
-    throw core::UsageError("checkpoint " + spec +
-                           " is a ppo checkpoint that cannot be loaded: " + e.what());
-  }
-  if (learner->ObservationSize() != observation_size || learner->ActionSize() != action_size) {
-    throw core::UsageError("checkpoint " + spec + ": a ppo checkpoint for " +
-                           Plural(learner->ObservationSize(), "observation") + " and " +
-                           Plural(learner->ActionSize(), "action") + ", but this scenario needs " +
-                           Plural(observation_size, "observation") + " and " +
-                           Plural(action_size, "action"));
-  }
-  learner->SetExploration(false);
-  return learner;
-}
-
-}  // namespace
-
 std::unique_ptr<Policy> LoadPolicy(const std::string& spec, const PolicyOptions& options,
                                    int observation_size, int action_size) {
   for (const auto& name : BuiltInPolicies()) {
@@ -79,24 +49,7 @@ std::unique_ptr<Policy> LoadPolicy(const std::string& spec, const PolicyOptions&
                            core::JoinNames(BuiltInPolicies()) +
                            ") nor an existing checkpoint file");
   }
-  std::ifstream in(spec, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  const std::string data = bytes.str();
-  if (data.rfind("PURSPPO", 0) == 0) return LoadPpo(spec, data, observation_size, action_size);
-  if (data.rfind(std::string(kWfnnMagic), 0) != 0) {
-    throw core::UsageError("checkpoint " + spec +
-                           ": not a Pursuit checkpoint (neither a wfnn nor a ppo learner's); "
-                           "give a checkpoint file of a run or a built-in controller");
-  }
-  try {
-    auto learner = WfnnLearner::Deserialize(data);
-    learner->CheckCompatible(observation_size, action_size);
-    learner->SetExploration(false);
-    return learner;
-  } catch (const std::invalid_argument& e) {
-    throw core::UsageError("checkpoint " + spec + ": " + e.what());
-  }
+  return LoadLearnerCheckpoint(spec, observation_size, action_size);
 }
 
 }  // namespace pursuit::learn

@@ -141,11 +141,4 @@ msg::Action MakeAction(const msg::Observation& obs, const learn::Matrix& actions
   return a;
 }
 
-double Lookup(const coord::NamedValues& values, const std::string& name, double fallback) {
-  for (const auto& [n, v] : values) {
-    if (n == name) return v;
-  }
-  return fallback;
-}
-
 }  // namespace pursuit::services

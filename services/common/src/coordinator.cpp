@@ -26,7 +26,7 @@
 #include "pursuit/services/episode_runner.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/report.hpp"
-#include "pursuit/services/snake_scenario.hpp"
+#include "pursuit/robots/registry.hpp"
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/services/topics.hpp"
 #include "pursuit/transport/request_reply.hpp"
@@ -83,34 +83,18 @@ nlohmann::json CheckpointJson(const msg::CheckpointReply& reply) {
           {"policy_version", reply.version()}};
 }
 
-// report.json's eval_curve: the points of eval.every, and for head/swing the first point that
-// pursues with lag within one control period (seed 000's "pursues with no lag"; null if none
-// did). Pursuing means every evaluation episode kept the target tracked (success 1): a camera
-// that hardly moves has no meaningful lag (the estimate of a still camera is 0).
+// report.json's eval_curve: the points of eval.every, with what the training scenario's robot
+// reads from them (the head: the first point that pursues with lag within one control period).
 nlohmann::json EvalCurveJson(const Experiment& experiment, const nlohmann::json& points,
                              double paused_s) {
   nlohmann::json curve = {{"every_episodes", experiment.eval.every},
                           {"scenario", experiment.train.scenario},
                           {"points", points},
                           {"paused_s", paused_s}};
-  if (IsSnakeScenario(experiment.train.scenario)) return curve;
-  const auto scenario = BuildHeadScenario(
-      experiment.train.scenario, ScenarioOverrides(experiment, experiment.train.scenario), "run");
-  if (scenario.target != sim::HeadTargetKind::kSwing) return curve;  // lag: of a moving target
-  const double period = 1.0 / scenario.control_hz;
-  curve["control_period_s"] = period;
-  curve["first_lag_within_one_period"] = nullptr;
-  for (const auto& p : points) {
-    if (!p.contains("result")) continue;
-    const auto lag = p["result"].value("lag_s", nlohmann::json());
-    const auto success = p["result"].value("success_mean", nlohmann::json());
-    if (lag.is_number() && lag.get<double>() <= period && success.is_number() &&
-        success.get<double>() >= 1.0) {
-      curve["first_lag_within_one_period"] = {
-          {"episodes", p["episodes"]}, {"env_steps", p["env_steps"]}, {"train_s", p["train_s"]}};
-      break;
-    }
-  }
+  robots::Robots()
+      .Build(experiment.train.scenario, ScenarioOverrides(experiment, experiment.train.scenario),
+             "run")
+      ->DescribeEvalCurve(curve);
   return curve;
 }
 

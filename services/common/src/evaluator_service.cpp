@@ -2,17 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/core/seeding.hpp"
-#include "pursuit/eval/summary.hpp"
-#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/robots/policies.hpp"
+#include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
-#include "pursuit/services/experiment.hpp"
-#include "pursuit/services/head_probe.hpp"
-#include "pursuit/services/head_trace.hpp"
-#include "pursuit/services/snake_scenario.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -47,16 +44,16 @@ EvaluatorService::~EvaluatorService() {
 msg::EvalReport EvaluatorService::HandleProbe(const msg::ProbeRequest& request) {
   msg::EvalReport report;
   try {
-    if (std::find(KnownProbes().begin(), KnownProbes().end(), request.probe()) ==
-        KnownProbes().end()) {  // before loading the policy: the name is the likelier mistake
+    // The probe's name first: the likelier mistake. Its robot says which scenario it runs on.
+    const robots::Robot* robot = robots::Robots().FindForProbe(request.probe());
+    if (robot == nullptr) {
       throw core::UsageError("unknown probe '" + request.probe() +
-                             "'; known probes: " + core::JoinNames(KnownProbes()));
+                             "'; known probes: " + core::JoinNames(robots::Robots().Probes()));
     }
-    const sim::HeadScenarioConfig scenario =
-        BuildHeadScenario("head/swing", request.scenario_yaml(), "scenario overrides");
-    auto policy = learn::LoadPolicy(request.policy(), HeadPolicyOptions(scenario),
-                                    learn::kHeadObservationSize, 1);
-    nlohmann::json result = RunHeadProbe(*policy, request.probe(), scenario);
+    const auto scenario =
+        robot->Build(robot->ProbeScenario(), request.scenario_yaml(), "scenario overrides");
+    auto policy = robots::MakePolicy(request.policy(), *scenario, robots::Robots());
+    nlohmann::json result = robot->RunProbe(*policy, request.probe(), *scenario);
     result["policy"] = request.policy();
     report.status(0);
     report.result_json(result.dump());
@@ -116,6 +113,27 @@ msg::EvalReport EvaluatorService::Answer(nlohmann::json summary, const msg::Eval
   return report;
 }
 
+std::unique_ptr<transport::Reader<msg::SensorFramePubSubType>> EvaluatorService::RecordImages(
+    uint64_t episode_id, std::mutex& mutex, std::map<uint32_t, cv::Mat>& images) {
+  // A reader that lives for this request only (frames of every other episode are dropped at
+  // once).
+  auto frames = std::make_unique<transport::Reader<msg::SensorFramePubSubType>>(
+      participant_, topics::kSensorFrame, transport::Purpose::kControl,
+      [this, episode_id, &mutex, &images](msg::SensorFrame&& f) {
+        if (f.episode_id() != episode_id || f.actor() != id_) return;
+        std::string error;
+        const auto image = FrameImage(f, error);
+        if (!image) return;
+        std::lock_guard<std::mutex> lock(mutex);
+        images[f.step()] = image->clone();
+      });
+  const size_t simulators = peers_.Live("simulator").size();
+  for (int i = 0; i < 100 && static_cast<size_t>(frames->MatchedWriters()) < simulators; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return frames;
+}
+
 msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
   auto log = core::Logger("evaluator");
   ++requests_;
@@ -124,49 +142,53 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
     if (request.episodes() == 0 || request.repeats() == 0) {
       throw core::UsageError("episodes and repeats must be at least 1");
     }
-    if (IsSnakeScenario(request.scenario())) return HandleSnake(request);
-    const sim::HeadScenarioConfig scenario =
-        BuildHeadScenario(request.scenario(), request.scenario_yaml(), "scenario overrides");
+    const auto scenario = robots::Robots().Build(request.scenario(), request.scenario_yaml(),
+                                                 "scenario overrides");
     {
       std::lock_guard<std::mutex> lock(policy_mutex_);
-      policy_ = learn::LoadPolicy(request.policy(), HeadPolicyOptions(scenario),
-                                  learn::kHeadObservationSize, 1);
+      policy_ = robots::MakePolicy(request.policy(), *scenario, robots::Robots());
       policy_name_ = request.policy();
     }
     log->info("evaluating {} on {}: {} episodes x {} repeats", request.policy(),
               request.scenario(), request.episodes(), request.repeats());
     std::vector<coord::EpisodeSpec> specs;
-    std::map<uint64_t, std::pair<uint32_t, uint32_t>> index_of;  // id -> (repeat, episode)
+    std::map<uint64_t, uint32_t> repeat_of;
     for (uint32_t r = 0; r < request.repeats(); ++r) {
       for (uint32_t e = 0; e < request.episodes(); ++e) {
         const uint64_t id = next_episode_id_++;
         // Seeds depend only on the request's seed and the episode's index.
         specs.push_back({id, core::EpisodeSeed(request.seed(), r * request.episodes() + e),
                          request.scenario(), request.scenario_yaml(), request.policy()});
-        index_of[id] = {r, e};
+        repeat_of[id] = r;
       }
     }
-    const double dt = 1.0 / scenario.control_hz;
-    std::vector<std::vector<eval::HeadMetrics>> per_repeat(request.repeats());
+    // The first episode is traced (with its sensor images where the robot shows them).
+    const uint64_t traced = specs.front().episode_id;
+    std::mutex images_mutex;
+    std::map<uint32_t, cv::Mat> images;
+    const auto frames = scenario->RecordsImages() ? RecordImages(traced, images_mutex, images)
+                                                  : nullptr;
+    const auto evaluation = scenario->MakeEvaluation(static_cast<int>(request.repeats()));
     nlohmann::json first_trace;
     uint64_t failed = 0;
     runner_.Run(
         specs,
         [&](coord::CompletedEpisode&& ep) {
           ++episodes_;
-          const auto [r, e] = index_of.at(ep.key.episode_id);
+          const auto r = static_cast<int>(repeat_of.at(ep.key.episode_id));
           if (ep.failed) {
             ++failed;
-            per_repeat[r].push_back(eval::HeadMetrics{});  // counts as unsuccessful
+            evaluation->AddFailed(r);  // counts as unsuccessful
             return;
           }
-          const eval::HeadTrace trace = MakeHeadTrace(ep, dt);
-          per_repeat[r].push_back(eval::ComputeHeadMetrics(trace));
-          if (r == 0 && e == 0) first_trace = TraceToJson(trace);
+          evaluation->AddEpisode(r, ep);
+          if (ep.key.episode_id == traced) {
+            std::lock_guard<std::mutex> lock(images_mutex);
+            first_trace = scenario->Trace(ep, images);
+          }
         },
         StopFlag(), ActingHooks());
-    report = Answer(eval::ToJson(eval::SummariseHead(per_repeat)), request, failed,
-                    std::move(first_trace));
+    report = Answer(evaluation->Summary(), request, failed, std::move(first_trace));
   } catch (const std::exception& e) {
     log->error("eval request {} from {}: {}", request.request_id(), request.client_id(), e.what());
     report.status(1);

@@ -15,7 +15,8 @@
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
-#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/robots/policies.hpp"
+#include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/topics.hpp"
@@ -41,9 +42,13 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
                          [this](msg::Experience&& e) { OnExperience(std::move(e)); }),
       status_(participant, ServiceIdentity{id_, "learner", 0}, [this] { return CountersNow(); }) {
   learning_ = options.learning;
-  const auto& names = options.behaviours.empty() ? learn::BuiltInPolicies() : options.behaviours;
+  const auto known = robots::KnownPolicies(robots::Robots());
+  const auto& names = options.behaviours.empty() ? known : options.behaviours;
   for (const auto& b : names) {
-    learn::MakePolicy(b, {});  // throws UsageError for an unknown name, before we go live
+    if (std::find(known.begin(), known.end(), b) == known.end()) {  // before we go live
+      throw core::UsageError("unknown policy '" + b +
+                             "'; known policies: " + core::JoinNames(known));
+    }
     behaviours_.insert(b);
   }
   if (behaviours_.count("wfnn") != 0) {
@@ -447,9 +452,9 @@ learn::Policy& LearnerService::PolicyFor(const std::string& behaviour,
   const std::string key = behaviour + "\n" + calibration_key;
   auto it = policies_.find(key);
   if (it == policies_.end()) {
-    const ScenarioShape shape =
-        ShapeOfScenario(command.scenario(), command.scenario_yaml(), "episode command");
-    it = policies_.emplace(key, learn::MakePolicy(behaviour, shape.options)).first;
+    const auto scenario =
+        robots::Robots().Build(command.scenario(), command.scenario_yaml(), "episode command");
+    it = policies_.emplace(key, robots::MakePolicy(behaviour, *scenario, robots::Robots())).first;
   }
   return *it->second;
 }

@@ -1,6 +1,8 @@
 #include "pursuit/services/perception_service.hpp"
 
+#include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
+#include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/topics.hpp"
 
@@ -41,57 +43,35 @@ bool PerceptionService::Process(const msg::SensorFrame& frame, msg::Observation&
   out.actor(frame.actor());
   out.frame_publish_ns(frame.publish_ns());
   out.terminal(frame.terminal());
-  if (frame.robot() == "snake") return ProcessSnake(frame, *image, out);
-  if (frame.robot() == "head" || frame.robot().empty()) return ProcessHead(frame, *image, out);
-  return Refuse(frame, "robot '" + frame.robot() + "' is not known; accepted: head, snake");
-}
-
-bool PerceptionService::ProcessSnake(const msg::SensorFrame& frame, const cv::Mat& image,
-                                     msg::Observation& out) {
-  if (image.type() != CV_8UC3) return Refuse(frame, "snake frames are bgr8");
-  if (frame.proprioception().size() != 17) {
-    return Refuse(frame, "expected 17 proprioception values (8 joint angles, 8 joint targets, "
-                         "head speed), got " +
-                             std::to_string(frame.proprioception().size()));
-  }
-  std::vector<float> features =
-      perception::SnakeObservation(image, frame.proprioception(), options_.snake);
-  bool visible = false;
-  for (int i = 0; i < image.cols; ++i) visible = visible || features[static_cast<size_t>(i)] > 0;
-  ++frames_;
-  if (!visible) ++not_visible_;
-  out.visible(visible);
-  out.features(std::move(features));
-  return true;
-}
-
-bool PerceptionService::ProcessHead(const msg::SensorFrame& frame, const cv::Mat& image,
-                                    msg::Observation& out) {
-  if (image.type() != CV_8UC1) return Refuse(frame, "head frames are mono8");
-  if (frame.proprioception().size() != 2) {
-    return Refuse(frame, "expected 2 proprioception values (joint angle, velocity), got " +
-                             std::to_string(frame.proprioception().size()));
+  // Frames of a robot this process does not know (or of none) are refused.
+  const robots::Robot* robot = robots::Robots().Find(frame.robot());
+  if (robot == nullptr) {
+    return Refuse(frame, "robot '" + frame.robot() + "' is not known; accepted: " +
+                             core::JoinNames(robots::Robots().RobotNames()));
   }
   auto it = envs_.find(frame.env_id());
-  if (it == envs_.end()) {
-    it = envs_.emplace(frame.env_id(), EnvState{~0ULL, 0, perception::HeadFeatureExtractor(
-                                                                options_.features)})
-             .first;
+  if (it == envs_.end() || it->second.robot != robot) {
+    EnvState state;
+    state.robot = robot;
+    state.extractor = robot->MakeFeatureExtractor(options_.features);
+    it = envs_.insert_or_assign(frame.env_id(), std::move(state)).first;
   }
   EnvState& env = it->second;
   if (env.episode_id != frame.episode_id() || env.attempt != frame.attempt() ||
       frame.step() == 0) {
     env.episode_id = frame.episode_id();
     env.attempt = frame.attempt();
-    env.extractor.Reset();
+    env.extractor->Reset();
   }
-  const perception::HeadFeatures f = env.extractor.Process(image);
+  robots::Features features;
+  std::string why;
+  if (!env.extractor->Process(*image, frame.proprioception(), features, why)) {
+    return Refuse(frame, why);
+  }
   ++frames_;
-  if (!f.visible) ++not_visible_;
-  out.visible(f.visible);
-  const auto& p = frame.proprioception();
-  out.features({static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(f.x_px),
-                static_cast<float>(f.dx_pxps), f.visible ? 1.0F : 0.0F});
+  if (!features.visible) ++not_visible_;
+  out.visible(features.visible);
+  out.features(std::move(features.values));
   return true;
 }
 

@@ -7,71 +7,22 @@
 #include <sstream>
 
 #include "pursuit/eval/plot.hpp"
-#include "pursuit/services/head_trace.hpp"
-#include "pursuit/services/snake_trace.hpp"
+#include "pursuit/robots/registry.hpp"
 
 namespace pursuit::services {
 
 namespace {
 
-const std::vector<std::string> kHeadMetricNames{"success_mean",       "success_std",
-                                                "position_bias_px",   "position_std_px",
-                                                "velocity_bias_pxps", "velocity_std_pxps",
-                                                "lag_s",              "settle_s",
-                                                "overshoot_px"};
-const std::vector<std::string> kSnakeMetricNames{"success_mean", "success_std", "episodes",
-                                                 "repeats", "mean_episode_length", "mean_return"};
-
-bool IsSnakeResult(const nlohmann::json& r) { return r.contains("mean_episode_length"); }
+// The robot whose results `scenario` holds (null for a scenario no robot registers).
+const robots::Robot* RobotOf(const std::string& scenario) {
+  return robots::Robots().FindForScenario(scenario);
+}
 
 std::string Num(const nlohmann::json& v) {
   if (!v.is_number()) return "-";
   std::ostringstream os;
   os << std::setprecision(3) << v.get<double>();
   return os.str();
-}
-
-std::vector<double> Times(size_t n, double dt) {
-  std::vector<double> t(n);
-  for (size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) * dt;
-  return t;
-}
-
-std::vector<double> Degrees(const std::vector<double>& rad) {
-  std::vector<double> out(rad.size());
-  for (size_t i = 0; i < rad.size(); ++i) out[i] = rad[i] * 180.0 / M_PI;
-  return out;
-}
-
-// Three plots per evaluated episode, named <policy>_<scenario>_{error,joint,angles}.png.
-std::vector<std::string> PlotTrace(coord::RunDirectory& run, const std::string& stem,
-                                   const std::string& title, const eval::HeadTrace& tr) {
-  const auto t = Times(tr.x_px.size(), tr.dt);
-  std::vector<std::string> files;
-  const std::string error_png = stem + "_error.png";
-  eval::WritePlotPng(run.File(error_png),
-                     {title + ": target error in the image", "time (s)", "px, px/s /10"},
-                     {{"position x (px)", t, tr.x_px, {200, 60, 20}},
-                      {"velocity dx / 10 (px/s)", t,
-                       [&] {
-                         std::vector<double> v(tr.dx_pxps);
-                         for (auto& x : v) x /= 10.0;
-                         return v;
-                       }(),
-                       {30, 140, 30}}});
-  files.push_back(error_png);
-  const std::string joint_png = stem + "_joint.png";
-  eval::WritePlotPng(run.File(joint_png),
-                     {title + ": joint velocity", "time (s)", "deg/s"},
-                     {{"commanded", t, Degrees(tr.action), {20, 20, 200}},
-                      {"joint velocity", t, Degrees(tr.joint_velocity), {160, 100, 20}}});
-  files.push_back(joint_png);
-  const std::string angles_png = stem + "_angles.png";
-  eval::WritePlotPng(run.File(angles_png), {title + ": pursuit", "time (s)", "deg"},
-                     {{"target bearing", t, Degrees(tr.target_bearing), {20, 20, 200}},
-                      {"camera angle", t, Degrees(tr.joint_angle), {200, 60, 20}}});
-  files.push_back(angles_png);
-  return files;
 }
 
 std::string SafeName(std::string s) {
@@ -84,26 +35,37 @@ std::string SafeName(std::string s) {
 }  // namespace
 
 std::string FormatEvalTable(const nlohmann::json& eval_by_policy) {
-  // One table per robot: head and snake results have different metrics.
+  // One table per robot, in registration order: each robot has its own metrics. Columns carry
+  // whole metric names, each as wide as its name or its widest value.
   std::ostringstream os;
-  for (const bool snake : {false, true}) {
-    const auto& names = snake ? kSnakeMetricNames : kHeadMetricNames;
-    bool header = false;
+  for (const auto& robot : robots::Robots().All()) {
+    const auto names = robot->TableColumns();
+    std::vector<std::vector<std::string>> rows;
     for (const auto& [policy, scenarios] : eval_by_policy.items()) {
       for (const auto& [scenario, r] : scenarios.items()) {
-        if (IsSnakeResult(r) != snake) continue;
-        if (!header) {
-          if (os.tellp() > 0) os << "\n";
-          os << std::left << std::setw(14) << "policy" << std::setw(13) << "scenario";
-          for (const auto& m : names) os << std::setw(12) << m.substr(0, 11);
-          os << "\n";
-          header = true;
-        }
-        os << std::setw(14) << policy << std::setw(13) << scenario;
-        for (const auto& m : names) os << std::setw(12) << (r.contains(m) ? Num(r[m]) : "-");
-        os << "\n";
+        if (RobotOf(scenario) != robot.get()) continue;
+        std::vector<std::string> row{policy, scenario};
+        for (const auto& m : names) row.push_back(r.contains(m) ? Num(r[m]) : "-");
+        rows.push_back(std::move(row));
       }
     }
+    if (rows.empty()) continue;
+    std::vector<std::string> header{"policy", "scenario"};
+    header.insert(header.end(), names.begin(), names.end());
+    std::vector<size_t> width(header.size());
+    for (size_t c = 0; c < header.size(); ++c) {
+      width[c] = header[c].size();
+      for (const auto& row : rows) width[c] = std::max(width[c], row[c].size());
+    }
+    const auto print = [&](const std::vector<std::string>& row) {
+      for (size_t c = 0; c < row.size(); ++c) {
+        os << std::left << std::setw(static_cast<int>(width[c] + 2)) << row[c];
+      }
+      os << "\n";
+    };
+    if (os.tellp() > 0) os << "\n";
+    print(header);
+    for (const auto& row : rows) print(row);
   }
   return os.str();
 }
@@ -190,22 +152,15 @@ void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
     for (const auto& [policy, scenarios] : report["eval_by_policy"].items()) {
       for (const auto& [scenario, r] : scenarios.items()) {
         if (!r.contains("trace") || r["trace"].is_null()) continue;
+        const robots::Robot* robot = RobotOf(scenario);
+        if (robot == nullptr) continue;
         const std::string title = policy + " on " + scenario;
         md << "### " << title << " (first episode)\n\n";
-        if (IsSnakeResult(r)) {
-          const std::string stem = SafeName(policy + "_" + scenario) + "_";
-          for (const auto& f : WriteSnakeTraceFiles(run.File(stem), title,
-                                                    SnakeTraceFromJson(r["trace"]), 20.0)) {
-            const std::string name = std::filesystem::path(f).filename().string();
-            md << (name.ends_with(".png") ? "![" + name + "](" + name + ")\n"
-                                          : "[video: " + name + "](" + name + ")\n");
-          }
-          md << "\n";
-          continue;
-        }
-        for (const auto& f :
-             PlotTrace(run, SafeName(policy + "_" + scenario), title, TraceFromJson(r["trace"]))) {
-          md << "![" << f << "](" << f << ")\n";
+        const std::string prefix = run.File(SafeName(policy + "_" + scenario) + "_");
+        for (const auto& f : robot->WriteTraceFiles(prefix, title, r["trace"])) {
+          const std::string name = std::filesystem::path(f).filename().string();
+          md << (name.ends_with(".png") ? "![" + name + "](" + name + ")\n"
+                                        : "[video: " + name + "](" + name + ")\n");
         }
         md << "\n";
       }

@@ -5,26 +5,12 @@
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/services/convert.hpp"
-#include "pursuit/services/experiment.hpp"
+#include "pursuit/robots/registry.hpp"
 #include "pursuit/services/topics.hpp"
-#include "pursuit/services/snake_scenario.hpp"
-#include "pursuit/sim/head_env.hpp"
-#include "pursuit/sim/snake_env.hpp"
 
 namespace pursuit::services {
 
 using transport::Purpose;
-
-namespace {
-// The world a scenario name asks for, with its overrides; throws for bad overrides.
-std::unique_ptr<sim::Env> BuildEnv(const std::string& scenario, const std::string& yaml) {
-  const std::string origin = "scenario overrides of " + scenario;
-  if (IsSnakeScenario(scenario)) {
-    return std::make_unique<sim::SnakeEnv>(BuildSnakeScenario(scenario, yaml, origin));
-  }
-  return std::make_unique<sim::HeadEnv>(BuildHeadScenario(scenario, yaml, origin));
-}
-}  // namespace
 
 SimulatorService::SimulatorService(transport::Participant& participant, SimulatorOptions options)
     : id_(options.service_id.empty() ? MakeServiceId("simulator") : options.service_id),
@@ -88,9 +74,14 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
   const std::string key = command.scenario() + "\n" + command.scenario_yaml();
   if (!slot.env || slot.env_key != key) {
     try {
-      slot.env = BuildEnv(command.scenario(), command.scenario_yaml());
+      // The world the scenario asks for, with its overrides; throws for bad overrides.
+      const robots::Robot& robot = robots::Robots().ForScenario(command.scenario());
+      slot.env = robot
+                     .Build(command.scenario(), command.scenario_yaml(),
+                            "scenario overrides of " + command.scenario())
+                     ->MakeEnv();
       slot.env_key = key;
-      slot.robot = IsSnakeScenario(command.scenario()) ? "snake" : "head";
+      slot.robot = robot.Name();
     } catch (const std::exception& e) {
       ++failed_commands_;
       slot.active = false;

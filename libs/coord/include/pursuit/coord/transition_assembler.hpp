@@ -26,6 +26,9 @@ namespace pursuit::coord {
 
 using NamedValues = std::vector<std::pair<std::string, double>>;
 
+// Value of a named entry (e.g. of a reward's ground truth), or `fallback`.
+double Lookup(const NamedValues& values, const std::string& name, double fallback);
+
 struct StepObservation {
   std::vector<float> features;
   bool visible = false;

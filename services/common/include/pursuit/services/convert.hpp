@@ -43,7 +43,4 @@ learn::Matrix ObservationRows(const std::vector<const msg::Observation*>& batch,
 msg::Action MakeAction(const msg::Observation& obs, const learn::Matrix& actions, Eigen::Index row,
                        const std::string& behaviour, uint32_t policy_version);
 
-// Value of a named entry, or `fallback`.
-double Lookup(const coord::NamedValues& values, const std::string& name, double fallback);
-
 }  // namespace pursuit::services

@@ -2,16 +2,19 @@
 // Evaluator service: answers EvalRequest over request/reply. It runs the requested episodes on
 // the simulators of the domain, acting itself with the requested policy, frozen (no exploration,
 // no learning), and replies with seed 000's metrics aggregated over episodes and repeats, plus
-// the trace of the first episode for plots. Bad requests (unknown scenario or policy, zero
+// the trace of the first episode for plots; the scenario's robot (robots::Robots()) computes
+// the metrics and the trace. Bad requests (unknown scenario or policy, zero
 // episodes) get an error reply that says what is accepted. Probes (pursuit/probe) feed synthetic
 // states to a policy and compare its response with a pendulum and a static-target model.
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "pursuit/core/blocking_queue.hpp"
 #include "pursuit/learn/policy.hpp"
@@ -41,8 +44,9 @@ class EvaluatorService final : public Service {
 
  private:
   Counters CountersNow() const;
-  // Snake scenarios (evaluator_snake.cpp); throws like Handle's body.
-  msg::EvalReport HandleSnake(const msg::EvalRequest& request);
+  // Keeps the sensor images of episode `episode_id` in `images` while the reader lives.
+  std::unique_ptr<transport::Reader<msg::SensorFramePubSubType>> RecordImages(
+      uint64_t episode_id, std::mutex& mutex, std::map<uint32_t, cv::Mat>& images);
   // Hooks that queue the observations of this evaluator's episodes for Run() to act on.
   RunHooks ActingHooks();
   // The successful answer: `summary` plus the request's identity, the failed episode count and

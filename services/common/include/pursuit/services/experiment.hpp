@@ -9,15 +9,12 @@
 #include <vector>
 
 #include "pursuit/core/config_node.hpp"
-#include "pursuit/learn/policy_registry.hpp"
-#include "pursuit/learn/ppo_config.hpp"
-#include "pursuit/learn/wfnn_config.hpp"
-#include "pursuit/sim/head_config.hpp"
+#include "pursuit/learn/learner_configs.hpp"
 
 namespace pursuit::services {
 
 struct TrainSection {
-  std::string scenario = "head/swing";
+  std::string scenario;            // required: a scenario of a registered robot
   std::string behaviour = "tpm";  // policy acting in training episodes
   int episodes = 16;
   int episodes_per_batch = 4;     // one metrics.csv row per batch
@@ -33,7 +30,7 @@ struct TrainSection {
 };
 
 struct EvalSection {
-  std::vector<std::string> scenarios{"head/swing", "head/static"};
+  std::vector<std::string> scenarios;  // default: every scenario of the training robot
   std::vector<std::string> policies{};  // empty: the training behaviour
   int episodes = 10;
   int repeats = 1;
@@ -49,14 +46,10 @@ struct ServicesSection {
   double wait_for_services_s = 30.0;
 };
 
-// How a learner service trains its learning behaviours (WFNN, PPO) on pooled experience.
-struct LearnerSection {
-  learn::WfnnConfig wfnn;    // control period and action bounds follow the training scenario
-  // The experiment's top-level `ppo` section (Table 5.1 of seed 002). Observation and action
-  // sizes and bounds follow the training scenario's control mode; total_timesteps is
-  // ppo_iterations * timesteps_per_batch (the linear schedule's horizon).
-  learn::PpoConfig ppo;
-  int ppo_iterations = 550;  // seed 002 §5.3; `--set ppo.iterations=N` shortens a run
+// How a learner service trains its learning behaviours (WFNN, PPO) on pooled experience: each
+// learner's configuration (learn::LearnerConfigs, fitted to the training scenario), and the
+// replay schedule of the replaying ones.
+struct LearnerSection : learn::LearnerConfigs {
   double replay_ratio = 10;  // replay updates owed per transition received (seed 001: "replayed
                              // repeatedly"); the learner trains until it has paid them
   int min_replay = 200;      // no training before the buffer holds this many transitions
@@ -78,31 +71,7 @@ struct Experiment {
 // Loads, applies `overrides` ("a.b=value"), validates; throws core::UsageError/ConfigError.
 Experiment LoadExperiment(const std::string& file, const std::vector<std::string>& overrides);
 
-// Scenario defaults for `name` with `overrides_yaml` applied. `origin` names the text in errors.
-sim::HeadScenarioConfig BuildHeadScenario(const std::string& name,
-                                          const std::string& overrides_yaml,
-                                          const std::string& origin);
-
-// Applies a scenario mapping onto `config`, recording problems in the node's problem list.
-void ApplyHeadScenario(const core::ConfigNode& node, sim::HeadScenarioConfig& config);
-
-// Calibration of the hand-coded head controllers for a scenario's camera, joint and rate.
-learn::PolicyOptions HeadPolicyOptions(const sim::HeadScenarioConfig& scenario);
-
-// What a policy needs to know of any scenario (head or snake): calibration of the hand-coded
-// controllers, and the observation and action sizes and bounds of a learner.
-struct ScenarioShape {
-  learn::PolicyOptions options;
-  int observation_size = 0;
-  int action_size = 0;
-  std::vector<double> action_low;
-  std::vector<double> action_high;
-};
-// Throws core::UsageError/ConfigError as the scenario builders do.
-ScenarioShape ShapeOfScenario(const std::string& scenario, const std::string& overrides_yaml,
-                              const std::string& origin);
-
-// Every known scenario name, head and snake.
+// Every known scenario name, of every registered robot.
 std::vector<std::string> KnownScenarios();
 
 // Learning behaviours that learn on-policy (PPO): their experience is streamed step by step and
@@ -111,6 +80,11 @@ bool IsOnPolicyBehaviour(const std::string& behaviour);
 
 // Names of the learning algorithms a learner trains (as opposed to fixed controllers).
 bool IsLearningBehaviour(const std::string& behaviour);
+
+// Learners that replay off-policy and checkpoint mid-run (sync_replay, eval.every, --resume,
+// continuing after a lost learner), and their names joined for messages.
+bool IsReplayingBehaviour(const std::string& behaviour);
+std::string ReplayingLearners();
 
 // Scenario overrides of `experiment` for `scenario` ("" when none).
 std::string ScenarioOverrides(const Experiment& experiment, const std::string& scenario);

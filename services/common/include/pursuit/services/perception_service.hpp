@@ -1,23 +1,20 @@
 #pragma once
-// Perception service: SensorFrame -> Observation, by the frame's robot:
-//   head  (mono8, 2 proprioception values): one head feature extractor (template tracker) per
-//         env, reset when a new episode attempt starts; the observation is the head state of
-//         seed 000 Fig. 4: [theta, theta_dot, x_px, dx_pxps, visible];
-//   snake (bgr8, 17 proprioception values): stateless, seed 002 §4.1.3: the one-hot red pixels
-//         of the row above the ground, then the proprioception (49 values).
-// Malformed or oversize frames are
-// refused and counted; no observation is published for them. Frames are processed in the DDS
-// callback that delivers them: one thread hand-off less per control step.
+// Perception service: SensorFrame -> Observation, by the frame's robot (robots::Robots()): one
+// feature extractor of that robot per env, reset when a new episode attempt starts (the head's
+// tracks a template across frames; the snake's reads one image row). Malformed or oversize
+// frames, and frames a robot's extractor cannot use, are refused and counted; no observation is
+// published for them. Frames are processed in the DDS callback that delivers them: one thread
+// hand-off less per control step.
 
 #include <atomic>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <vector>
 #include <string>
 
 #include "pursuit/msg/controlPubSubTypes.h"
-#include "pursuit/perception/head_features.hpp"
-#include "pursuit/perception/snake_features.hpp"
+#include "pursuit/robots/robot.hpp"
 #include "pursuit/services/service.hpp"
 #include "pursuit/services/status_board.hpp"
 
@@ -25,8 +22,7 @@ namespace pursuit::services {
 
 struct PerceptionOptions {
   std::string service_id;
-  perception::HeadFeatureConfig features;
-  perception::SnakeFeatureConfig snake;
+  robots::PerceptionOptions features;
 };
 
 class PerceptionService final : public Service {
@@ -41,11 +37,10 @@ class PerceptionService final : public Service {
   struct EnvState {
     uint64_t episode_id = ~0ULL;
     uint32_t attempt = 0;
-    perception::HeadFeatureExtractor extractor;
+    const robots::Robot* robot = nullptr;
+    std::unique_ptr<robots::FeatureExtractor> extractor;
   };
   Counters CountersNow() const;
-  bool ProcessHead(const msg::SensorFrame& frame, const cv::Mat& image, msg::Observation& out);
-  bool ProcessSnake(const msg::SensorFrame& frame, const cv::Mat& image, msg::Observation& out);
   bool Refuse(const msg::SensorFrame& frame, const std::string& error);
 
   std::string id_;

@@ -15,7 +15,7 @@
 #include "pursuit/eval/snake_metrics.hpp"
 #include "pursuit/eval/snake_view.hpp"
 
-namespace pursuit::services {
+namespace pursuit::robots::snake {
 
 eval::SnakeEpisodeResult SnakeResultOf(const coord::CompletedEpisode& episode);
 
@@ -33,4 +33,4 @@ SnakeTrace SnakeTraceFromJson(const nlohmann::json& json);
 std::vector<std::string> WriteSnakeTraceFiles(const std::string& prefix, const std::string& title,
                                               const SnakeTrace& trace, double fps);
 
-}  // namespace pursuit::services
+}  // namespace pursuit::robots::snake

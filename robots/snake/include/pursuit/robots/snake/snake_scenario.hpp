@@ -24,7 +24,7 @@
 #include "pursuit/core/config_node.hpp"
 #include "pursuit/sim/snake_config.hpp"
 
-namespace pursuit::services {
+namespace pursuit::robots::snake {
 
 // Applies a scenario mapping onto `config`, recording problems in the node's problem list.
 void ApplySnakeScenario(const core::ConfigNode& node, sim::SnakeScenarioConfig& config);
@@ -38,12 +38,9 @@ sim::SnakeScenarioConfig BuildSnakeScenario(const std::string& name,
 // "direct", "indirect", "indirect-plus".
 std::string SnakeModeName(sim::SnakeControlMode mode);
 
-// Whether `scenario` names a snake scenario (snake/...), as opposed to a head one.
-bool IsSnakeScenario(const std::string& scenario);
+}  // namespace pursuit::robots::snake
 
-}  // namespace pursuit::services
-
-namespace pursuit::services {
+namespace pursuit::robots::snake {
 
 // The range of each action value the scenario's control mode accepts (the env clips to it):
 // direct 8 joint targets within +-joint_limit; indirect the bias b in [-max_bias, max_bias];
@@ -55,4 +52,4 @@ struct ActionBounds {
 };
 ActionBounds SnakeActionBounds(const sim::SnakeScenarioConfig& scenario);
 
-}  // namespace pursuit::services
+}  // namespace pursuit::robots::snake

@@ -8,10 +8,10 @@
 #include "pursuit/coord/transition_assembler.hpp"
 #include "pursuit/eval/head_metrics.hpp"
 
-namespace pursuit::services {
+namespace pursuit::robots::head {
 
 eval::HeadTrace MakeHeadTrace(const coord::CompletedEpisode& episode, double dt);
 nlohmann::json TraceToJson(const eval::HeadTrace& trace);
 eval::HeadTrace TraceFromJson(const nlohmann::json& json);
 
-}  // namespace pursuit::services
+}  // namespace pursuit::robots::head

@@ -1,8 +1,8 @@
-#include "pursuit/services/head_trace.hpp"
+#include "pursuit/robots/head/head_trace.hpp"
 
-#include "pursuit/services/convert.hpp"
+#include "pursuit/coord/transition_assembler.hpp"
 
-namespace pursuit::services {
+namespace pursuit::robots::head {
 
 eval::HeadTrace MakeHeadTrace(const coord::CompletedEpisode& episode, double dt) {
   eval::HeadTrace t;
@@ -19,9 +19,9 @@ eval::HeadTrace MakeHeadTrace(const coord::CompletedEpisode& episode, double dt)
     t.visible.push_back(obs.visible ? 1 : 0);
     t.action.push_back(episode.transitions[i].action.empty() ? 0.0
                                                              : episode.transitions[i].action[0]);
-    t.target_bearing.push_back(Lookup(truth, "target_bearing_rad", 0.0));
-    t.true_x_px.push_back(Lookup(truth, "target_x_px", 0.0));
-    t.in_view.push_back(Lookup(truth, "in_view", 0.0) > 0.5 ? 1 : 0);
+    t.target_bearing.push_back(coord::Lookup(truth, "target_bearing_rad", 0.0));
+    t.true_x_px.push_back(coord::Lookup(truth, "target_x_px", 0.0));
+    t.in_view.push_back(coord::Lookup(truth, "in_view", 0.0) > 0.5 ? 1 : 0);
   }
   return t;
 }
@@ -54,4 +54,4 @@ eval::HeadTrace TraceFromJson(const nlohmann::json& j) {
   return t;
 }
 
-}  // namespace pursuit::services
+}  // namespace pursuit::robots::head

@@ -12,7 +12,7 @@
 #include "pursuit/learn/policy.hpp"
 #include "pursuit/sim/head_config.hpp"
 
-namespace pursuit::services {
+namespace pursuit::robots::head {
 
 // "joint-position", "target-position".
 const std::vector<std::string>& KnownProbes();
@@ -24,4 +24,4 @@ const std::vector<std::string>& KnownProbes();
 nlohmann::json RunHeadProbe(learn::Policy& policy, const std::string& probe,
                             const sim::HeadScenarioConfig& swing_scenario);
 
-}  // namespace pursuit::services
+}  // namespace pursuit::robots::head

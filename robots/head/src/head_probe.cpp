@@ -1,14 +1,13 @@
-#include "pursuit/services/head_probe.hpp"
+#include "pursuit/robots/head/head_probe.hpp"
 
 #include <cmath>
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/eval/probe.hpp"
 #include "pursuit/learn/head_controllers.hpp"
-#include "pursuit/learn/policy_registry.hpp"
-#include "pursuit/services/experiment.hpp"
+#include "pursuit/robots/head/head_scenario.hpp"
 
-namespace pursuit::services {
+namespace pursuit::robots::head {
 
 const std::vector<std::string>& KnownProbes() {
   static const std::vector<std::string> kProbes{"joint-position", "target-position"};
@@ -22,10 +21,12 @@ nlohmann::json RunHeadProbe(learn::Policy& policy, const std::string& probe,
     throw core::UsageError("unknown probe '" + probe +
                            "'; known probes: " + core::JoinNames(KnownProbes()));
   }
-  const learn::PolicyOptions options = HeadPolicyOptions(scenario);
-  auto tpm = learn::MakePolicy("tpm", options);
+  learn::TpmConfig tpm_config;
+  tpm_config.head = HeadCalibration(scenario);
+  learn::TpmController tpm_controller(tpm_config);
+  learn::Policy* tpm = &tpm_controller;
   const double dt = 1.0 / scenario.control_hz;
-  const double f = options.head.focal_px;
+  const double f = tpm_config.head.focal_px;
   constexpr int kPoints = 41;
   std::vector<double> x;
   std::vector<double> response;
@@ -71,4 +72,4 @@ nlohmann::json RunHeadProbe(learn::Policy& policy, const std::string& probe,
           {"rmse_static", num(fit.rmse_static)}};
 }
 
-}  // namespace pursuit::services
+}  // namespace pursuit::robots::head

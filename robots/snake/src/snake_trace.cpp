@@ -1,4 +1,4 @@
-#include "pursuit/services/snake_trace.hpp"
+#include "pursuit/robots/snake/snake_trace.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <limits>
 
-#include "pursuit/services/convert.hpp"
+#include "pursuit/coord/transition_assembler.hpp"
 
-namespace pursuit::services {
+namespace pursuit::robots::snake {
 
 namespace {
 
@@ -56,7 +56,7 @@ eval::SnakeEpisodeResult SnakeResultOf(const coord::CompletedEpisode& episode) {
   r.length = static_cast<int>(episode.transitions.size());
   r.total_reward = episode.total_reward;
   if (!episode.rewards.empty()) {
-    r.final_distance_m = Lookup(episode.rewards.back().ground_truth, "distance_m", 0.0);
+    r.final_distance_m = coord::Lookup(episode.rewards.back().ground_truth, "distance_m", 0.0);
   }
   return r;
 }
@@ -69,16 +69,16 @@ nlohmann::json SnakeTraceToJson(const coord::CompletedEpisode& episode,
   nlohmann::json pngs = nlohmann::json::array();
   for (size_t t = 0; t < episode.rewards.size(); ++t) {
     const auto& gt = episode.rewards[t].ground_truth;
-    target_x.push_back(Lookup(gt, "target_x_m", 0.0));
-    target_y.push_back(Lookup(gt, "target_y_m", 0.0));
+    target_x.push_back(coord::Lookup(gt, "target_x_m", 0.0));
+    target_y.push_back(coord::Lookup(gt, "target_y_m", 0.0));
     nlohmann::json row = nlohmann::json::array();
     for (int k = 0;; ++k) {
       const std::string name = "link_" + std::to_string(k);
       const double nan = std::numeric_limits<double>::quiet_NaN();
-      const double x = Lookup(gt, name + "_x_m", nan);
+      const double x = coord::Lookup(gt, name + "_x_m", nan);
       if (std::isnan(x)) break;
       row.push_back(x);
-      row.push_back(Lookup(gt, name + "_y_m", 0.0));
+      row.push_back(coord::Lookup(gt, name + "_y_m", 0.0));
     }
     links.push_back(std::move(row));
     auto image = images.find(static_cast<uint32_t>(t + 1));
@@ -131,4 +131,4 @@ std::vector<std::string> WriteSnakeTraceFiles(const std::string& prefix, const s
   return written;
 }
 
-}  // namespace pursuit::services
+}  // namespace pursuit::robots::snake

@@ -1,8 +1,8 @@
-#include "pursuit/services/snake_scenario.hpp"
+#include "pursuit/robots/snake/snake_scenario.hpp"
 
 #include "pursuit/core/errors.hpp"
 
-namespace pursuit::services {
+namespace pursuit::robots::snake {
 
 namespace {
 
@@ -116,8 +116,6 @@ void ApplyTrack(const core::ConfigNode& n, sim::TrackConfig& t) {
 
 }  // namespace
 
-bool IsSnakeScenario(const std::string& scenario) { return scenario.rfind("snake/", 0) == 0; }
-
 std::string SnakeModeName(sim::SnakeControlMode mode) {
   switch (mode) {
     case sim::SnakeControlMode::kDirect:
@@ -161,9 +159,9 @@ sim::SnakeScenarioConfig BuildSnakeScenario(const std::string& name,
   return config;
 }
 
-}  // namespace pursuit::services
+}  // namespace pursuit::robots::snake
 
-namespace pursuit::services {
+namespace pursuit::robots::snake {
 
 ActionBounds SnakeActionBounds(const sim::SnakeScenarioConfig& scenario) {
   const int size = sim::SnakeActionSize(scenario.mode, scenario.robot);
@@ -184,4 +182,4 @@ ActionBounds SnakeActionBounds(const sim::SnakeScenarioConfig& scenario) {
   return bounds;
 }
 
-}  // namespace pursuit::services
+}  // namespace pursuit::robots::snake

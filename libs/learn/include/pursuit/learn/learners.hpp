@@ -1,0 +1,48 @@
+#pragma once
+// Learners by name (wfnn, ppo): what kind of learner each is, an untrained one for a scenario's
+// spec, and a saved one loaded from its checkpoint. Hand-coded baselines belong to the robots.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pursuit/learn/policy.hpp"
+
+namespace pursuit::learn {
+
+// What a learner needs to know of the scenario it acts in.
+struct LearnerSpec {
+  int observation_size = 0;
+  std::vector<double> action_low;   // one per action value
+  std::vector<double> action_high;
+  double control_period_s = 0.0;
+};
+
+struct LearnerTraits {
+  std::string name;
+  // Learns on-policy: its experience is streamed step by step and each batch is exactly the
+  // steps one policy version acted (PPO).
+  bool on_policy = false;
+  // Replays pooled experience off-policy and checkpoints mid-run: train.sync_replay, eval.every,
+  // --resume and runs that continue after the learner is lost (WFNN).
+  bool replays = false;
+};
+
+const std::vector<LearnerTraits>& Learners();
+const LearnerTraits* FindLearner(const std::string& name);  // null for a non-learner
+std::vector<std::string> LearnerNames();
+
+// Why learner `name` cannot act in `spec` ("" when it can).
+std::string LearnerCannotAct(const std::string& name, const LearnerSpec& spec);
+
+// An untrained learner with its default configuration, sized and bounded for `spec`. Throws
+// core::UsageError when it cannot act there (LearnerCannotAct).
+std::unique_ptr<Policy> MakeLearner(const std::string& name, const LearnerSpec& spec);
+
+// A checkpoint file of a learner (WFNN magic "pursuit-wfnn", PPO magic "PURSPPO"), loaded frozen.
+// Throws core::UsageError naming the file: not a Pursuit checkpoint, unreadable, or of another
+// observation/action size than the scenario's.
+std::unique_ptr<Policy> LoadLearnerCheckpoint(const std::string& path, int observation_size,
+                                              int action_size);
+
+}  // namespace pursuit::learn

@@ -1,0 +1,140 @@
+#include "pursuit/learn/learners.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "pursuit/core/errors.hpp"
+#include "pursuit/learn/ppo_learner.hpp"
+#include "pursuit/learn/wfnn.hpp"
+
+namespace pursuit::learn {
+
+namespace {
+
+std::string Plural(int n, const char* noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
+int ActionSizeOf(const LearnerSpec& spec) { return static_cast<int>(spec.action_low.size()); }
+
+// The WFNN default configuration for `spec`: its sizes, bounds and rate. The state scaling of
+// the defaults is the head's (5 values); another observation size needs its own scaling.
+WfnnConfig WfnnFor(const LearnerSpec& spec) {
+  WfnnConfig config;
+  config.state_size = spec.observation_size;
+  config.action_size = ActionSizeOf(spec);
+  config.action_low = spec.action_low;
+  config.action_high = spec.action_high;
+  if (spec.control_period_s > 0) config.control_period_s = spec.control_period_s;
+  return config;
+}
+
+PpoConfig PpoFor(const LearnerSpec& spec) {
+  PpoConfig config;
+  config.observation_size = spec.observation_size;
+  config.action_size = ActionSizeOf(spec);
+  config.action_low = spec.action_low;
+  config.action_high = spec.action_high;
+  return config;
+}
+
+std::unique_ptr<Policy> LoadPpoCheckpoint(const std::string& path, const std::string& data,
+                                          int observation_size, int action_size) {
+  std::istringstream in(data);
+  std::unique_ptr<PpoLearner> learner;
+  try {
+    learner = PpoLearner::Load(in);
+  } catch (const core::UsageError& e) {
+    throw core::UsageError("checkpoint " + path +
+                           " is a ppo checkpoint that cannot be loaded: " + e.what());
+  }
+  if (learner->ObservationSize() != observation_size || learner->ActionSize() != action_size) {
+    throw core::UsageError("checkpoint " + path + ": a ppo checkpoint for " +
+                           Plural(learner->ObservationSize(), "observation") + " and " +
+                           Plural(learner->ActionSize(), "action") + ", but this scenario needs " +
+                           Plural(observation_size, "observation") + " and " +
+                           Plural(action_size, "action"));
+  }
+  learner->SetExploration(false);
+  return learner;
+}
+
+}  // namespace
+
+const std::vector<LearnerTraits>& Learners() {
+  static const std::vector<LearnerTraits> kLearners{
+      {"ppo", /*on_policy=*/true, /*replays=*/false},
+      {"wfnn", /*on_policy=*/false, /*replays=*/true},
+  };
+  return kLearners;
+}
+
+const LearnerTraits* FindLearner(const std::string& name) {
+  for (const auto& l : Learners()) {
+    if (l.name == name) return &l;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> LearnerNames() {
+  std::vector<std::string> names;
+  for (const auto& l : Learners()) names.push_back(l.name);
+  return names;
+}
+
+std::string LearnerCannotAct(const std::string& name, const LearnerSpec& spec) {
+  if (FindLearner(name) == nullptr) {
+    return "'" + name + "' is not a learner; known learners: " + core::JoinNames(LearnerNames());
+  }
+  if (spec.observation_size < 1 || spec.action_low.empty() ||
+      spec.action_low.size() != spec.action_high.size()) {
+    return name + " needs at least one observation and one bounded action value";
+  }
+  if (name == "wfnn") {
+    const WfnnConfig config = WfnnFor(spec);
+    if (config.state_scale.size() != static_cast<size_t>(spec.observation_size)) {
+      return "wfnn scales its state with learner.wfnn.state_scale, whose " +
+             std::to_string(config.state_scale.size()) + " values are for the head's state, "
+             "but the scenario observes " + Plural(spec.observation_size, "value");
+    }
+  }
+  return "";
+}
+
+std::unique_ptr<Policy> MakeLearner(const std::string& name, const LearnerSpec& spec) {
+  const std::string why = LearnerCannotAct(name, spec);
+  if (!why.empty()) throw core::UsageError(why);
+  if (name == "wfnn") return std::make_unique<WfnnLearner>(WfnnFor(spec));
+  return std::make_unique<PpoLearner>(PpoFor(spec));
+}
+
+std::unique_ptr<Policy> LoadLearnerCheckpoint(const std::string& path, int observation_size,
+                                              int action_size) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw core::UsageError("checkpoint " + path + ": no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  const std::string data = bytes.str();
+  if (data.rfind("PURSPPO", 0) == 0) {
+    return LoadPpoCheckpoint(path, data, observation_size, action_size);
+  }
+  if (data.rfind(std::string(kWfnnMagic), 0) != 0) {
+    throw core::UsageError("checkpoint " + path +
+                           ": not a Pursuit checkpoint (neither a wfnn nor a ppo learner's); "
+                           "give a checkpoint file of a run or a built-in controller");
+  }
+  try {
+    auto learner = WfnnLearner::Deserialize(data);
+    learner->CheckCompatible(observation_size, action_size);
+    learner->SetExploration(false);
+    return learner;
+  } catch (const std::invalid_argument& e) {
+    throw core::UsageError("checkpoint " + path + ": " + e.what());
+  }
+}
+
+}  // namespace pursuit::learn
