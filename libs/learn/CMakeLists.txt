@@ -5,5 +5,5 @@ add_library(pursuit::learn ALIAS pursuit_learn)
 target_include_directories(pursuit_learn PUBLIC include)
 target_link_libraries(pursuit_learn
   PUBLIC pursuit::core Eigen3::Eigen
-  PRIVATE pursuit::warnings)
+  PRIVATE nlohmann_json::nlohmann_json pursuit::warnings)
 set_target_properties(pursuit_learn PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -21,7 +21,11 @@ int main(int argc, char** argv) {
   options.service_id = flags.id;
   if (!experiment.empty()) {
     const int rc = GuardedMain("pursuit-learner", [&] {
-      options.learning = LoadExperiment(experiment, sets).learner;
+      const Experiment e = LoadExperiment(experiment, sets);
+      options.learning = e.learner;
+      options.experiment_name = e.name;
+      options.experiment_yaml = e.effective_yaml;
+      options.trained_scenario = e.train.scenario;
       return 0;
     });
     if (rc != 0) return rc;

@@ -30,8 +30,10 @@ void AddEvalOptions(CLI::App& cmd, EvalArgs& args) {
       ->check(CLI::Range(1, 64));
   cmd.add_option("--slots", args.slots, "envs per simulator (embedded)")->check(CLI::Range(1, 256));
   cmd.add_option("--experiment", args.experiment,
-                 "take scenario overrides from this experiment's `scenarios` section");
-  cmd.add_option("--set", args.sets, "override a key of the experiment (with --experiment)");
+                 "take scenario overrides from this experiment's `scenarios` section (default: "
+                 "the experiment a checkpoint was trained with)");
+  cmd.add_option("--set", args.sets,
+                 "override a key of the experiment (--experiment's or the checkpoint's)");
   cmd.add_option("--out", args.out,
                  "where to store the answer (default: runs/evals/<policy>-<scenario>-<time>.json)");
   services::AddCommonFlags(cmd, args.flags);
@@ -43,11 +45,10 @@ int RunEval(EvalArgs& args) {
     core::SetupLogging(args.flags.log_level);
     // Check names here, before any process starts, with the accepted values in the message.
     const robots::Robot& robot = robots::Robots().ForScenario(args.scenario);
-    std::string overrides;
-    if (!args.experiment.empty()) {
-      overrides = services::ScenarioOverrides(
-          services::LoadExperiment(args.experiment, args.sets), args.scenario);
-    }
+    // A checkpoint is evaluated with the scenario settings it was trained with unless
+    // --experiment (and --set) say otherwise.
+    const std::string overrides =
+        services::EvaluationOverrides(args.policy, args.scenario, args.experiment, args.sets);
     // A policy that cannot act in the scenario is refused here, before any process starts.
     robots::MakePolicy(args.policy,
                        *robot.Build(args.scenario, overrides, "scenario overrides"),

@@ -27,8 +27,9 @@ void AddProbeOptions(CLI::App& cmd, ProbeArgs& args) {
   cmd.add_flag("--attach", args.attach, "use the evaluator already on --domain");
   cmd.add_option("--experiment", args.experiment,
                  "take the probe scenario's overrides (e.g. pendulum, camera) from this "
-                 "experiment");
-  cmd.add_option("--set", args.sets, "override a key of the experiment (with --experiment)");
+                 "experiment (default: the experiment a checkpoint was trained with)");
+  cmd.add_option("--set", args.sets,
+                 "override a key of the experiment (--experiment's or the checkpoint's)");
   cmd.add_option("--out", args.out,
                  "where to store the answer (default: runs/probes/<probe>-<time>.json, plot beside)");
   services::AddCommonFlags(cmd, args.flags);
@@ -43,11 +44,8 @@ int RunProbe(ProbeArgs& args) {
       throw core::UsageError("--probe " + args.probe + ": unknown probe; known probes: " +
                              core::JoinNames(robots::Robots().Probes()));
     }
-    std::string overrides;
-    if (!args.experiment.empty()) {
-      overrides = services::ScenarioOverrides(
-          services::LoadExperiment(args.experiment, args.sets), robot->ProbeScenario());
-    }
+    const std::string overrides = services::EvaluationOverrides(
+        args.policy, robot->ProbeScenario(), args.experiment, args.sets);
     // A policy that cannot act in the probe's scenario is refused before any process starts.
     robots::MakePolicy(args.policy,
                        *robot->Build(robot->ProbeScenario(), overrides, "scenario overrides"),

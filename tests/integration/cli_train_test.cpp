@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "pursuit/learn/checkpoint_description.hpp"
 #include "test_support.hpp"
 
 namespace pursuit::testing {
@@ -58,8 +59,10 @@ TEST(CliTrain, SyncReplayWaitsForTheReplayDebtBetweenBatchesAndRepeatsARunExactl
   // The second run also asks for a checkpoint every 6 episodes, in the middle of the second
   // batch of 4: it is written at that batch's end instead, so the run stays the same.
   std::vector<nlohmann::json> reports;
+  std::vector<std::string> outs;
   for (const char* name : {"train-sync-replay", "train-sync-replay-again"}) {
     const std::string out = FreshDir(name);
+    outs.push_back(out);
     const std::string every = reports.empty() ? "20" : "6";
     const auto r = RunCommand(Bin("pursuit") + " train " + SourceDir() +
                               "/deploy/experiments/head-swing-wfnn.yaml --out " + out +
@@ -82,7 +85,49 @@ TEST(CliTrain, SyncReplayWaitsForTheReplayDebtBetweenBatchesAndRepeatsARunExactl
   EXPECT_EQ(again["checkpoints"]["written"][0]["episodes_done"], 8) << again.dump(2);
   EXPECT_EQ(again["checkpoints"]["written"][0]["replay_updates"], 72000) << again.dump(2);
   EXPECT_EQ(reports[1]["episode_returns"], report["episode_returns"]);
-  EXPECT_EQ(reports[1]["checkpoint"]["sha256"], report["checkpoint"]["sha256"]);
+  // The same learner, bit for bit; the checkpoints' descriptions differ only in the experiment
+  // they record (its checkpoint_every).
+  std::vector<std::string> learners;
+  for (const auto& out : outs) {
+    const std::string bytes = ReadText(out + "/checkpoints/latest");
+    learners.emplace_back(learn::SplitCheckpoint(bytes).learner_bytes);
+  }
+  EXPECT_EQ(learners[0], learners[1]);
+}
+
+// A checkpoint records what it is and where it was trained: evaluated without --experiment it
+// runs with the scenario settings of its training (here head/swing with a one-step actuation
+// delay and a 1.6 m pendulum), and gives the metrics it gives with that experiment.
+TEST(CliEval, ACheckpointIsEvaluatedWithTheScenarioSettingsItWasTrainedWith) {
+  const std::string experiment = SourceDir() + "/deploy/experiments/head-swing-wfnn.yaml";
+  const std::string out = FreshDir("described-checkpoint");
+  const auto trained = RunCommand(Bin("pursuit") + " train " + experiment + " --out " + out +
+                                  " --domain 211 --log-level warn --set train.episodes=4"
+                                  " --set eval.every=0 --set 'eval.scenarios=[]'");
+  ASSERT_EQ(trained.exit_code, 0) << trained.output;
+  const std::string checkpoint = out + "/checkpoints/latest";
+  const auto description = learn::ReadCheckpointDescription(checkpoint);
+  ASSERT_TRUE(description.has_value());
+  EXPECT_EQ(description->algorithm, "wfnn");
+  EXPECT_EQ(description->experiment, "head-swing-wfnn");
+  EXPECT_EQ(description->trained_scenario, "head/swing");
+  EXPECT_EQ(description->observation_size, 5);
+  EXPECT_NE(description->experiment_yaml.find("action_delay_steps: 1"), std::string::npos);
+
+  std::vector<nlohmann::json> answers;
+  for (const std::string& extra : {std::string(), " --experiment " + experiment,
+                                  std::string(" --set scenarios.head/swing.action_delay_steps=0")}) {
+    const auto r = RunCommand(Bin("pursuit") + " eval --policy " + checkpoint +
+                              " --scenario head/swing --episodes 2 --json --log-level warn"
+                              " --domain 211 --out " + out + "/answer-" +
+                              std::to_string(answers.size()) + ".json" + extra);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto json = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+    json.erase("policy");
+    answers.push_back(std::move(json));
+  }
+  EXPECT_EQ(answers[0], answers[1]);
+  EXPECT_NE(answers[0], answers[2]);  // --set still overrides what the checkpoint recorded
 }
 
 TEST(CliTrain, EvalEveryEvaluatesTheCheckpointDuringTrainingAndRecordsTheCurve) {

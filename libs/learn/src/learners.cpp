@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "pursuit/core/errors.hpp"
+#include "pursuit/learn/checkpoint_description.hpp"
 #include "pursuit/learn/ppo_learner.hpp"
 #include "pursuit/learn/wfnn.hpp"
 
@@ -118,7 +119,13 @@ std::unique_ptr<Policy> LoadLearnerCheckpoint(const std::string& path, int obser
   std::ifstream in(path, std::ios::binary);
   std::stringstream bytes;
   bytes << in.rdbuf();
-  const std::string data = bytes.str();
+  const std::string whole = bytes.str();
+  std::string data;
+  try {
+    data = std::string(SplitCheckpoint(whole).learner_bytes);
+  } catch (const std::invalid_argument& e) {
+    throw core::UsageError("checkpoint " + path + ": " + e.what());
+  }
   if (data.rfind("PURSPPO", 0) == 0) {
     return LoadPpoCheckpoint(path, data, observation_size, action_size);
   }

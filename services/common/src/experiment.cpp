@@ -1,8 +1,10 @@
 #include "pursuit/services/experiment.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "pursuit/core/errors.hpp"
+#include "pursuit/learn/checkpoint_description.hpp"
 #include "pursuit/learn/learners.hpp"
 #include "pursuit/robots/policies.hpp"
 #include "pursuit/robots/registry.hpp"
@@ -88,7 +90,43 @@ std::string ScenarioOverrides(const Experiment& experiment, const std::string& s
 }
 
 Experiment LoadExperiment(const std::string& file, const std::vector<std::string>& overrides) {
-  core::ConfigNode root = core::ConfigNode::LoadFile(file);
+  return ExperimentFrom(core::ConfigNode::LoadFile(file), file, overrides);
+}
+
+Experiment LoadExperimentText(const std::string& yaml, const std::string& origin,
+                              const std::vector<std::string>& overrides) {
+  return ExperimentFrom(core::ConfigNode::LoadString(yaml, origin), origin, overrides);
+}
+
+std::string EvaluationOverrides(const std::string& policy, const std::string& scenario,
+                                const std::string& experiment_file,
+                                const std::vector<std::string>& sets) {
+  if (!experiment_file.empty()) {
+    return ScenarioOverrides(LoadExperiment(experiment_file, sets), scenario);
+  }
+  if (!std::filesystem::is_regular_file(policy)) {
+    if (!sets.empty()) {
+      throw core::UsageError("--set overrides a key of an experiment: give --experiment, or a "
+                             "checkpoint that records the experiment it was trained with");
+    }
+    return "";
+  }
+  const auto description = learn::ReadCheckpointDescription(policy);
+  if (!description || description->experiment_yaml.empty()) {
+    if (!sets.empty()) {
+      throw core::UsageError("--set: checkpoint " + policy + " does not record the experiment it "
+                             "was trained with; give --experiment");
+    }
+    return "";
+  }
+  return ScenarioOverrides(
+      LoadExperimentText(description->experiment_yaml,
+                         "checkpoint " + policy + ": its experiment", sets),
+      scenario);
+}
+
+Experiment ExperimentFrom(core::ConfigNode root, const std::string& file,
+                          const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) root.ApplyOverride(o);
   std::vector<std::string> top_keys{"name", "seed", "train", "eval", "services", "learner",
                                     "scenarios"};

@@ -15,6 +15,7 @@
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
+#include "pursuit/learn/checkpoint_description.hpp"
 #include "pursuit/robots/policies.hpp"
 #include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
@@ -42,6 +43,7 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
                          [this](msg::Experience&& e) { OnExperience(std::move(e)); }),
       status_(participant, ServiceIdentity{id_, "learner", 0}, [this] { return CountersNow(); }) {
   learning_ = options.learning;
+  options_ = options;
   const auto known = robots::KnownPolicies(robots::Robots());
   const auto& names = options.behaviours.empty() ? known : options.behaviours;
   for (const auto& b : names) {
@@ -259,6 +261,21 @@ std::function<void(uint64_t)> FaultPauseAfterParts() {
   };
 }
 
+// `learner_bytes` preceded by what the checkpoint is and where it was trained.
+std::string Described(const LearnerOptions& options, const std::string& algorithm,
+                      int observation_size, const std::vector<double>& action_low,
+                      const std::vector<double>& action_high, const std::string& learner_bytes) {
+  learn::CheckpointDescription d;
+  d.algorithm = algorithm;
+  d.experiment = options.experiment_name;
+  d.experiment_yaml = options.experiment_yaml;
+  d.trained_scenario = options.trained_scenario;
+  d.observation_size = observation_size;
+  d.action_low = action_low;
+  d.action_high = action_high;
+  return learn::DescribeCheckpoint(d, learner_bytes);
+}
+
 std::vector<core::CheckpointPart> Parts(std::string learner, const std::string& ledger) {
   return {{"learner", std::move(learner)}, {"ledger", ledger.empty() ? "{}" : ledger}};
 }
@@ -285,11 +302,15 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
       }
       const core::Stopwatch watch;
       std::lock_guard<std::mutex> lock(mutex_);
-      std::ostringstream bytes;
-      ppo_->Learner().Serialize(bytes);
+      std::ostringstream learner_bytes;
+      ppo_->Learner().Serialize(learner_bytes);
+      const auto& ppo_config = learning_.ppo;
+      const std::string bytes =
+          Described(options_, request.behaviour(), ppo_config.observation_size,
+                    ppo_config.action_low, ppo_config.action_high, learner_bytes.str());
       auto store = StoreOf(request);
-      const std::string sha = core::Sha256Hex(bytes.str());
-      const uint64_t seq = store.Save(Parts(bytes.str(), request.ledger()), FaultPauseAfterParts());
+      const std::string sha = core::Sha256Hex(bytes);
+      const uint64_t seq = store.Save(Parts(bytes, request.ledger()), FaultPauseAfterParts());
       reply.status(0);
       reply.path(store.PartPath(seq, "learner"));
       reply.seq(seq);
@@ -340,7 +361,9 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
       reply.seconds(watch.Seconds());
       return reply;
     }
-    const std::string bytes = wfnn->Serialize();
+    const std::string bytes =
+        Described(options_, request.behaviour(), learning_.wfnn.state_size,
+                  learning_.wfnn.action_low, learning_.wfnn.action_high, wfnn->Serialize());
     auto store = StoreOf(request);
     const uint64_t seq = store.Save(Parts(bytes, request.ledger()), FaultPauseAfterParts());
     reply.status(0);
@@ -384,15 +407,20 @@ msg::CheckpointReply LearnerService::RestoreCheckpoint(const msg::CheckpointRequ
     }
     const std::string& bytes = loaded->parts.at("learner");
     std::shared_ptr<learn::WfnnLearner> restored;
+    std::optional<learn::CheckpointDescription> description;
     try {
-      restored = learn::WfnnLearner::Deserialize(bytes);
+      const learn::DescribedCheckpoint split = learn::SplitCheckpoint(bytes);
+      description = split.description;
+      restored = learn::WfnnLearner::Deserialize(std::string(split.learner_bytes));
       restored->CheckCompatible(learning_.wfnn.state_size, learning_.wfnn.action_size);
     } catch (const std::invalid_argument& e) {
       throw core::UsageError("checkpoint " + store.PartPath(loaded->seq, "learner") + ": " +
                              e.what());
     }
-    // Before it acts or learns: what was restored, byte for byte.
-    const std::string again = restored->Serialize();
+    // Before it acts or learns: what was restored, byte for byte (with its description).
+    const std::string again = description
+                                  ? learn::DescribeCheckpoint(*description, restored->Serialize())
+                                  : restored->Serialize();
     {
       std::scoped_lock lock(mutex_, seen_mutex_, train_mutex_);
       std::lock_guard<std::mutex> ptr_lock(wfnn_mutex_);

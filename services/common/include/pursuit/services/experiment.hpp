@@ -70,6 +70,19 @@ struct Experiment {
 
 // Loads, applies `overrides` ("a.b=value"), validates; throws core::UsageError/ConfigError.
 Experiment LoadExperiment(const std::string& file, const std::vector<std::string>& overrides);
+// The same from YAML text (e.g. the experiment a checkpoint records); `origin` names it in errors.
+Experiment LoadExperimentText(const std::string& yaml, const std::string& origin,
+                              const std::vector<std::string>& overrides);
+Experiment ExperimentFrom(core::ConfigNode root, const std::string& file,
+                          const std::vector<std::string>& overrides);
+
+// The scenario overrides `pursuit eval`/`probe` run `policy` on `scenario` with: those of
+// `experiment_file` (with `sets`) when one is given; else, for a checkpoint that records the
+// experiment it was trained with, that experiment's (with `sets`); else none. Throws
+// core::UsageError for `sets` with nothing to apply them to.
+std::string EvaluationOverrides(const std::string& policy, const std::string& scenario,
+                                const std::string& experiment_file,
+                                const std::vector<std::string>& sets);
 
 // Every known scenario name, of every registered robot.
 std::vector<std::string> KnownScenarios();

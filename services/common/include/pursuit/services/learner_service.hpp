@@ -39,6 +39,11 @@ struct LearnerOptions {
   std::string service_id;
   std::vector<std::string> behaviours;  // hosted policies; empty: every built-in one
   LearnerSection learning;               // how the learning behaviour (WFNN) trains
+  // What its checkpoints record about where they were trained (from --experiment; empty when
+  // the learner was started without one).
+  std::string experiment_name;
+  std::string experiment_yaml;   // the experiment as run
+  std::string trained_scenario;
 };
 
 class LearnerService final : public Service {
@@ -90,6 +95,7 @@ class LearnerService final : public Service {
   coord::TransitionLedger seen_transitions_;
   std::mutex seen_mutex_;
   LearnerSection learning_;
+  LearnerOptions options_;
   // The learning behaviour, shared by every env. Replaced only by a restore, which holds mutex_,
   // seen_mutex_, train_mutex_ and wfnn_mutex_; read it through Wfnn() outside those.
   std::shared_ptr<learn::WfnnLearner> wfnn_;

@@ -1,0 +1,81 @@
+#include "pursuit/learn/checkpoint_description.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "pursuit/core/errors.hpp"
+
+namespace pursuit::learn {
+
+namespace {
+constexpr std::string_view kMagic = "pursuit-checkpoint 1\n";
+constexpr size_t kMaxDescription = 16U << 20U;  // an experiment file is a few kB
+}  // namespace
+
+std::string DescribeCheckpoint(const CheckpointDescription& d, const std::string& learner_bytes) {
+  const nlohmann::json j = {{"algorithm", d.algorithm},
+                            {"experiment", d.experiment},
+                            {"experiment_yaml", d.experiment_yaml},
+                            {"trained_scenario", d.trained_scenario},
+                            {"observation_size", d.observation_size},
+                            {"action_low", d.action_low},
+                            {"action_high", d.action_high}};
+  const std::string text = j.dump();
+  std::string out(kMagic);
+  out += std::to_string(text.size()) + "\n" + text;
+  out += learner_bytes;
+  return out;
+}
+
+DescribedCheckpoint SplitCheckpoint(std::string_view bytes) {
+  if (!bytes.starts_with(kMagic)) return {std::nullopt, bytes};
+  const size_t digits_at = kMagic.size();
+  const size_t newline = bytes.find('\n', digits_at);
+  if (newline == std::string_view::npos || newline == digits_at || newline - digits_at > 9) {
+    throw std::invalid_argument("checkpoint description: its length is missing");
+  }
+  size_t length = 0;
+  for (size_t i = digits_at; i < newline; ++i) {
+    if (bytes[i] < '0' || bytes[i] > '9') {
+      throw std::invalid_argument("checkpoint description: its length is not a number");
+    }
+    length = length * 10 + static_cast<size_t>(bytes[i] - '0');
+  }
+  if (length > kMaxDescription || bytes.size() - newline - 1 < length) {
+    throw std::invalid_argument("checkpoint description: cut short (" + std::to_string(length) +
+                                " bytes announced)");
+  }
+  const std::string_view text = bytes.substr(newline + 1, length);
+  CheckpointDescription d;
+  try {
+    const auto j = nlohmann::json::parse(text);
+    d.algorithm = j.at("algorithm").get<std::string>();
+    d.experiment = j.value("experiment", "");
+    d.experiment_yaml = j.value("experiment_yaml", "");
+    d.trained_scenario = j.value("trained_scenario", "");
+    d.observation_size = j.value("observation_size", 0);
+    d.action_low = j.value("action_low", std::vector<double>{});
+    d.action_high = j.value("action_high", std::vector<double>{});
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("checkpoint description: ") + e.what());
+  }
+  return {d, bytes.substr(newline + 1 + length)};
+}
+
+std::optional<CheckpointDescription> ReadCheckpointDescription(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw core::UsageError("checkpoint " + path + ": cannot open");
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  const std::string data = bytes.str();
+  try {
+    return SplitCheckpoint(data).description;
+  } catch (const std::invalid_argument& e) {
+    throw core::UsageError("checkpoint " + path + ": " + e.what());
+  }
+}
+
+}  // namespace pursuit::learn
