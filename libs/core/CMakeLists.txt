@@ -10,5 +10,5 @@ add_library(pursuit::core ALIAS pursuit_core)
 target_include_directories(pursuit_core PUBLIC include)
 target_link_libraries(pursuit_core
   PUBLIC spdlog::spdlog yaml-cpp Threads::Threads
-  PRIVATE pursuit::warnings)
+  PRIVATE nlohmann_json::nlohmann_json pursuit::warnings)
 set_target_properties(pursuit_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 #include <string_view>
@@ -133,300 +135,64 @@ struct Entry {
   std::map<std::string, PartEntry> parts;
 };
 
-// ---- Minimal JSON (libs/core links no JSON library) ------------------------------------------
+// ---- Manifest JSON ---------------------------------------------------------------------------
 
-struct Json {
-  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject };
-  Type type = Type::kNull;
-  bool boolean = false;
-  std::string text;               // string value, or the number's token
-  std::vector<Json> items;        // array elements, or object values
-  std::vector<std::string> keys;  // object keys, parallel to items
-
-  [[nodiscard]] const Json* Find(std::string_view key) const {
-    for (size_t i = 0; i < keys.size(); ++i) {
-      if (keys[i] == key) return &items[i];
-    }
-    return nullptr;
-  }
-};
-
-class JsonParser {
- public:
-  explicit JsonParser(std::string_view text) : s_(text) {}
-
-  Json Parse() {
-    Json v = Value(0);
-    SkipSpace();
-    if (pos_ != s_.size()) Error("trailing characters");
-    return v;
-  }
-
- private:
-  [[noreturn]] void Error(const std::string& what) const {
-    throw std::runtime_error(what + " at offset " + std::to_string(pos_));
-  }
-
-  void SkipSpace() {
-    while (pos_ < s_.size() &&
-           (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\n' || s_[pos_] == '\r')) {
-      ++pos_;
-    }
-  }
-
-  [[nodiscard]] char Peek() const { return pos_ < s_.size() ? s_[pos_] : '\0'; }
-
-  void Expect(char c) {
-    if (Peek() != c) Error(std::string("expected '") + c + "'");
-    ++pos_;
-  }
-
-  Json Value(int depth) {
-    if (depth > kMaxJsonDepth) Error("nesting too deep");
-    SkipSpace();
-    Json v;
-    const char c = Peek();
-    if (c == '{') {
-      v.type = Json::Type::kObject;
-      ++pos_;
-      SkipSpace();
-      if (Peek() == '}') {
-        ++pos_;
-        return v;
-      }
-      while (true) {
-        SkipSpace();
-        v.keys.push_back(String());
-        SkipSpace();
-        Expect(':');
-        v.items.push_back(Value(depth + 1));
-        SkipSpace();
-        if (Peek() == ',') {
-          ++pos_;
-          continue;
-        }
-        Expect('}');
-        return v;
-      }
-    }
-    if (c == '[') {
-      v.type = Json::Type::kArray;
-      ++pos_;
-      SkipSpace();
-      if (Peek() == ']') {
-        ++pos_;
-        return v;
-      }
-      while (true) {
-        v.items.push_back(Value(depth + 1));
-        SkipSpace();
-        if (Peek() == ',') {
-          ++pos_;
-          continue;
-        }
-        Expect(']');
-        return v;
-      }
-    }
-    if (c == '"') {
-      v.type = Json::Type::kString;
-      v.text = String();
-      return v;
-    }
-    if (c == '-' || (c >= '0' && c <= '9')) {
-      v.type = Json::Type::kNumber;
-      v.text = Number();
-      return v;
-    }
-    if (Literal("true")) {
-      v.type = Json::Type::kBool;
-      v.boolean = true;
-      return v;
-    }
-    if (Literal("false")) {
-      v.type = Json::Type::kBool;
-      return v;
-    }
-    if (Literal("null")) return v;
-    Error(pos_ < s_.size() ? "unexpected character" : "unexpected end");
-  }
-
-  bool Literal(std::string_view word) {
-    if (s_.substr(pos_, word.size()) != word) return false;
-    pos_ += word.size();
-    return true;
-  }
-
-  std::string Number() {
-    const size_t start = pos_;
-    const auto digits = [&] {
-      const size_t from = pos_;
-      while (pos_ < s_.size() && s_[pos_] >= '0' && s_[pos_] <= '9') ++pos_;
-      if (pos_ == from) Error("expected a digit");
-    };
-    if (Peek() == '-') ++pos_;
-    if (Peek() == '0') {
-      ++pos_;
-    } else {
-      digits();
-    }
-    if (Peek() == '.') {
-      ++pos_;
-      digits();
-    }
-    if (Peek() == 'e' || Peek() == 'E') {
-      ++pos_;
-      if (Peek() == '+' || Peek() == '-') ++pos_;
-      digits();
-    }
-    return std::string(s_.substr(start, pos_ - start));
-  }
-
-  unsigned Hex4() {
-    if (pos_ + 4 > s_.size()) Error("truncated \\u escape");
-    unsigned v = 0;
-    for (int i = 0; i < 4; ++i) {
-      const char c = s_[pos_++];
-      v <<= 4;
-      if (c >= '0' && c <= '9') {
-        v |= static_cast<unsigned>(c - '0');
-      } else if (c >= 'a' && c <= 'f') {
-        v |= static_cast<unsigned>(c - 'a' + 10);
-      } else if (c >= 'A' && c <= 'F') {
-        v |= static_cast<unsigned>(c - 'A' + 10);
-      } else {
-        Error("bad \\u escape");
-      }
-    }
-    return v;
-  }
-
-  static void AppendUtf8(std::string* out, unsigned cp) {
-    if (cp < 0x80) {
-      out->push_back(static_cast<char>(cp));
-    } else if (cp < 0x800) {
-      out->push_back(static_cast<char>(0xc0 | (cp >> 6)));
-      out->push_back(static_cast<char>(0x80 | (cp & 0x3f)));
-    } else if (cp < 0x10000) {
-      out->push_back(static_cast<char>(0xe0 | (cp >> 12)));
-      out->push_back(static_cast<char>(0x80 | ((cp >> 6) & 0x3f)));
-      out->push_back(static_cast<char>(0x80 | (cp & 0x3f)));
-    } else {
-      out->push_back(static_cast<char>(0xf0 | (cp >> 18)));
-      out->push_back(static_cast<char>(0x80 | ((cp >> 12) & 0x3f)));
-      out->push_back(static_cast<char>(0x80 | ((cp >> 6) & 0x3f)));
-      out->push_back(static_cast<char>(0x80 | (cp & 0x3f)));
-    }
-  }
-
-  std::string String() {
-    Expect('"');
-    std::string out;
-    while (true) {
-      if (pos_ >= s_.size()) Error("unterminated string");
-      const char c = s_[pos_++];
-      if (c == '"') return out;
-      if (static_cast<unsigned char>(c) < 0x20) Error("control character in string");
-      if (c != '\\') {
-        out.push_back(c);
-        continue;
-      }
-      if (pos_ >= s_.size()) Error("unterminated string");
-      const char e = s_[pos_++];
-      switch (e) {
-        case '"':
-          out.push_back('"');
-          break;
-        case '\\':
-          out.push_back('\\');
-          break;
-        case '/':
-          out.push_back('/');
-          break;
-        case 'b':
-          out.push_back('\b');
-          break;
-        case 'f':
-          out.push_back('\f');
-          break;
-        case 'n':
-          out.push_back('\n');
-          break;
-        case 'r':
-          out.push_back('\r');
-          break;
-        case 't':
-          out.push_back('\t');
-          break;
-        case 'u': {
-          unsigned cp = Hex4();
-          if (cp >= 0xd800 && cp < 0xdc00) {
-            if (!Literal("\\u")) Error("unpaired surrogate");
-            const unsigned low = Hex4();
-            if (low < 0xdc00 || low >= 0xe000) Error("unpaired surrogate");
-            cp = 0x10000 + ((cp - 0xd800) << 10) + (low - 0xdc00);
-          } else if (cp >= 0xdc00 && cp < 0xe000) {
-            Error("unpaired surrogate");
-          }
-          AppendUtf8(&out, cp);
-          break;
-        }
-        default:
-          Error("bad escape");
-      }
-    }
-  }
-
-  std::string_view s_;
-  size_t pos_ = 0;
-};
-
-std::string JsonQuote(std::string_view s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out.push_back('\\');
-      out.push_back(c);
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      std::array<char, 8> buf{};
-      std::snprintf(buf.data(), buf.size(), "\\u%04x", static_cast<unsigned>(c));
-      out += buf.data();
-    } else {
-      out.push_back(c);
-    }
-  }
-  out.push_back('"');
-  return out;
-}
+// ordered_json keeps the keys in the order earlier versions wrote them (format, checkpoints; seq,
+// unix_time, parts; file, size, sha256) and reports schema problems in document order.
+using Json = nlohmann::ordered_json;
 
 std::string ManifestJson(const std::vector<Entry>& entries) {
-  std::string out =
-      "{\n  \"format\": " + std::to_string(kManifestFormat) + ",\n  \"checkpoints\": [";
-  for (size_t i = 0; i < entries.size(); ++i) {
-    const Entry& e = entries[i];
-    out += i == 0 ? "\n" : ",\n";
-    out += "    {\"seq\": " + std::to_string(e.seq) +
-           ", \"unix_time\": " + std::to_string(e.unix_time) + ", \"parts\": {";
-    bool first = true;
+  Json list = Json::array();
+  for (const Entry& e : entries) {
+    Json parts = Json::object();
     for (const auto& [name, p] : e.parts) {
-      out += first ? "" : ", ";
-      first = false;
-      out += JsonQuote(name) + ": {\"file\": " + JsonQuote(p.file) +
-             ", \"size\": " + std::to_string(p.size) + ", \"sha256\": " + JsonQuote(p.sha256) + "}";
+      parts[name] = {{"file", p.file}, {"size", p.size}, {"sha256", p.sha256}};
     }
-    out += "}}";
+    list.push_back({{"seq", e.seq}, {"unix_time", e.unix_time}, {"parts", std::move(parts)}});
   }
-  out += entries.empty() ? "]\n}\n" : "\n  ]\n}\n";
-  return out;
+  return Json{{"format", kManifestFormat}, {"checkpoints", std::move(list)}}.dump(2) + "\n";
 }
 
-template <typename Int>
-bool JsonInteger(const Json* v, Int* out) {
-  if (v == nullptr || v->type != Json::Type::kNumber) return false;
-  const char* first = v->text.data();
-  const char* last = first + v->text.size();
-  const auto [end, ec] = std::from_chars(first, last, *out);
-  return ec == std::errc() && end == last;
+// Keeps the nesting limit of the hand-written parser of earlier versions (kMaxJsonDepth levels)
+// and refuses a key given twice in one object: nlohmann would keep the last, the old parser kept
+// the first (and the schema refused a part listed twice); no version wrote one.
+Json ParseManifest(const std::string& text) {
+  std::vector<std::set<std::string>> keys;  // of each open object
+  return Json::parse(text, [&keys](int depth, Json::parse_event_t event, Json& parsed) {
+    if (depth > kMaxJsonDepth) throw std::runtime_error("nesting too deep");
+    if (event == Json::parse_event_t::object_start) keys.emplace_back();
+    if (event == Json::parse_event_t::object_end) keys.pop_back();
+    if (event == Json::parse_event_t::key &&
+        !keys.back().insert(parsed.get<std::string>()).second) {
+      throw std::runtime_error("key " + parsed.dump() + " given twice");
+    }
+    return true;
+  });
+}
+
+// Integers as earlier versions read them: not 2.0, 2e0, "2", or out of the type's range.
+// nlohmann holds a non-negative integer as unsigned, a negative one as signed, others as float.
+bool GetUnsigned(const Json& object, const char* key, uint64_t* out) {
+  const auto it = object.find(key);
+  if (it == object.end() || !it->is_number_unsigned()) return false;
+  *out = it->get<uint64_t>();
+  return true;
+}
+
+bool GetSigned(const Json& object, const char* key, int64_t* out) {
+  const auto it = object.find(key);
+  if (it == object.end() || !it->is_number_integer() ||
+      (it->is_number_unsigned() &&
+       it->get<uint64_t>() > static_cast<uint64_t>(std::numeric_limits<int64_t>::max()))) {
+    return false;
+  }
+  *out = it->get<int64_t>();
+  return true;
+}
+
+const std::string* GetString(const Json& object, const char* key) {
+  const auto it = object.find(key);
+  return it != object.end() && it->is_string() ? &it->get_ref<const std::string&>() : nullptr;
 }
 
 bool IsLowerHex64(const std::string& s) {
@@ -443,59 +209,53 @@ bool IsPlainFileName(const std::string& s) {
 [[noreturn]] void SchemaError(const std::string& what) { throw std::runtime_error(what); }
 
 PartEntry PartFromJson(const Json& p, const std::string& where) {
-  if (p.type != Json::Type::kObject) SchemaError(where + " is not an object");
+  if (!p.is_object()) SchemaError(where + " is not an object");
   PartEntry pe;
-  const Json* file = p.Find("file");
-  if (file == nullptr || file->type != Json::Type::kString || !IsPlainFileName(file->text)) {
-    SchemaError(where + ".file is not a file name");
-  }
-  pe.file = file->text;
-  if (!JsonInteger(p.Find("size"), &pe.size)) SchemaError(where + ".size is not an integer");
-  const Json* sha = p.Find("sha256");
-  if (sha == nullptr || sha->type != Json::Type::kString || !IsLowerHex64(sha->text)) {
+  const std::string* file = GetString(p, "file");
+  if (file == nullptr || !IsPlainFileName(*file)) SchemaError(where + ".file is not a file name");
+  pe.file = *file;
+  if (!GetUnsigned(p, "size", &pe.size)) SchemaError(where + ".size is not an integer");
+  const std::string* sha = GetString(p, "sha256");
+  if (sha == nullptr || !IsLowerHex64(*sha)) {
     SchemaError(where + ".sha256 is not 64 lowercase hex digits");
   }
-  pe.sha256 = sha->text;
+  pe.sha256 = *sha;
   return pe;
 }
 
 Entry EntryFromJson(const Json& c, const std::string& where) {
-  if (c.type != Json::Type::kObject) SchemaError(where + " is not an object");
+  if (!c.is_object()) SchemaError(where + " is not an object");
   Entry e;
-  if (!JsonInteger(c.Find("seq"), &e.seq) || e.seq == 0) {
+  if (!GetUnsigned(c, "seq", &e.seq) || e.seq == 0) {
     SchemaError(where + ".seq is not a positive integer");
   }
-  if (!JsonInteger(c.Find("unix_time"), &e.unix_time)) {
+  if (!GetSigned(c, "unix_time", &e.unix_time)) {
     SchemaError(where + ".unix_time is not an integer");
   }
-  const Json* parts = c.Find("parts");
-  if (parts == nullptr || parts->type != Json::Type::kObject || parts->keys.empty()) {
+  const auto parts = c.find("parts");
+  if (parts == c.end() || !parts->is_object() || parts->empty()) {
     SchemaError(where + ".parts is not a non-empty object");
   }
-  for (size_t k = 0; k < parts->keys.size(); ++k) {
-    const std::string& name = parts->keys[k];
-    if (!ValidPartName(name)) SchemaError(where + ": bad part name " + JsonQuote(name));
-    if (e.parts.contains(name)) SchemaError(where + ".parts." + name + " is listed twice");
-    e.parts.emplace(name, PartFromJson(parts->items[k], where + ".parts." + name));
+  for (const auto& [name, part] : parts->items()) {  // names are distinct (ParseManifest)
+    if (!ValidPartName(name)) SchemaError(where + ": bad part name " + Json(name).dump());
+    e.parts.emplace(name, PartFromJson(part, where + ".parts." + name));
   }
   return e;
 }
 
 // Throws std::runtime_error describing the first problem.
 std::vector<Entry> EntriesFromJson(const Json& root) {
-  if (root.type != Json::Type::kObject) SchemaError("not a JSON object");
-  int format = 0;
-  if (!JsonInteger(root.Find("format"), &format) || format != kManifestFormat) {
+  if (!root.is_object()) SchemaError("not a JSON object");
+  int64_t format = 0;
+  if (!GetSigned(root, "format", &format) || format != kManifestFormat) {
     SchemaError("\"format\" is not " + std::to_string(kManifestFormat));
   }
-  const Json* list = root.Find("checkpoints");
-  if (list == nullptr || list->type != Json::Type::kArray) {
-    SchemaError("\"checkpoints\" is not an array");
-  }
+  const auto list = root.find("checkpoints");
+  if (list == root.end() || !list->is_array()) SchemaError("\"checkpoints\" is not an array");
   std::vector<Entry> entries;
-  for (size_t i = 0; i < list->items.size(); ++i) {
+  for (size_t i = 0; i < list->size(); ++i) {
     const std::string where = "checkpoints[" + std::to_string(i) + "]";
-    Entry e = EntryFromJson(list->items[i], where);
+    Entry e = EntryFromJson((*list)[i], where);
     if (!entries.empty() && e.seq <= entries.back().seq) {
       SchemaError(where + ".seq is not increasing");
     }
@@ -520,13 +280,18 @@ Manifest ReadManifest(const fs::path& dir) {
     m.reason = error;
     return m;
   }
-  try {
-    m.entries = EntriesFromJson(JsonParser(text).Parse());
-    m.status = Manifest::Status::kOk;
-  } catch (const std::runtime_error& e) {
+  const auto corrupt = [&m](const std::exception& e) {
     m.status = Manifest::Status::kCorrupt;
     m.reason = e.what();
     m.entries.clear();
+  };
+  try {
+    m.entries = EntriesFromJson(ParseManifest(text));
+    m.status = Manifest::Status::kOk;
+  } catch (const std::runtime_error& e) {  // the schema's, and the nesting and duplicate checks'
+    corrupt(e);
+  } catch (const Json::exception& e) {  // nlohmann's parse_error, and out_of_range for 1e400
+    corrupt(e);
   }
   return m;
 }
@@ -699,7 +464,7 @@ std::string CheckpointStore::PartPath(uint64_t seq, const std::string& part) con
 }
 
 uint64_t CheckpointStore::Save(const std::vector<CheckpointPart>& parts,
-                              const std::function<void(uint64_t seq)>& after_parts) {
+                               const std::function<void(uint64_t seq)>& after_parts) {
   ValidateParts(directory_, parts, latest_part_);
   const fs::path dir(directory_);
   std::error_code ec;

@@ -4,9 +4,11 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -54,6 +56,16 @@ std::string JoinLines(const std::vector<std::string>& lines) {
   return out;
 }
 
+// `text` with its first `from` replaced by `to` (which must be there).
+std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  if (at == std::string::npos) throw std::logic_error("no " + from + " in " + text);
+  return text.replace(at, from.size(), to);
+}
+
+// `depth` nested arrays: "[[...]]".
+std::string Nested(int depth) { return std::string(depth, '[') + std::string(depth, ']'); }
+
 class CheckpointStoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -79,6 +91,31 @@ class CheckpointStoreTest : public ::testing::Test {
 
   void ExpectNoTemporaries() const {
     for (const auto& name : Names()) EXPECT_NE(name.front(), '.') << "left behind: " << name;
+  }
+
+  // Checkpoints 1 and 2, with parts learner and ledger.
+  void SaveTwo() const {
+    CheckpointStore store(Dir());
+    store.Save(Parts(1));
+    store.Save(Parts(2));
+  }
+
+  // Replaces MANIFEST.json with `text` and loads checkpoint 2 of SaveTwo: "used" when the
+  // manifest listed it (verified, no warning), "refused" when the manifest was unparsable and the
+  // scan found it; anything else says what happened.
+  std::string LoadWith(const std::string& text) const {
+    WriteRaw(dir_ / "MANIFEST.json", text);
+    CheckpointStore store(Dir());
+    const auto loaded = store.LoadNewestValid();
+    if (!loaded || loaded->seq != 2 || loaded->parts.at("learner") != LearnerBytes(2)) {
+      return "checkpoint 2 not loaded; warnings: " + JoinLines(store.Warnings());
+    }
+    if (store.Warnings().empty() && store.Kept() == std::vector<uint64_t>{1, 2}) return "used";
+    if (store.Warnings().size() == 1 &&
+        AnyContains(store.Warnings(), "MANIFEST.json is unparsable") && store.Kept().empty()) {
+      return "refused";
+    }
+    return "warnings: " + JoinLines(store.Warnings());
   }
 
   fs::path dir_;
@@ -280,6 +317,228 @@ TEST_F(CheckpointStoreTest, CorruptManifestFallsBackToScanning) {
     EXPECT_TRUE(AnyContains(store.Warnings(), "MANIFEST.json is unparsable")) << garbage;
     EXPECT_TRUE(store.Kept().empty());
   }
+}
+
+// The bytes the hand-written writer of earlier versions produced: one checkpoint per line.
+TEST_F(CheckpointStoreTest, ManifestsEarlierVersionsWroteStillLoad) {
+  SaveTwo();
+  std::string old = "{\n  \"format\": 1,\n  \"checkpoints\": [";
+  for (int k = 1; k <= 2; ++k) {
+    const std::string seq = std::to_string(k);
+    old += std::string(k == 1 ? "\n" : ",\n") + "    {\"seq\": " + seq +
+           ", \"unix_time\": 1700000000, \"parts\": {\"learner\": {\"file\": \"ckpt-00000" + seq +
+           ".learner\", \"size\": " + std::to_string(LearnerBytes(k).size()) + ", \"sha256\": \"" +
+           Sha256Hex(LearnerBytes(k)) + "\"}, \"ledger\": {\"file\": \"ckpt-00000" + seq +
+           ".ledger\", \"size\": " + std::to_string(LedgerBytes(k).size()) + ", \"sha256\": \"" +
+           Sha256Hex(LedgerBytes(k)) + "\"}}}";
+  }
+  old += "\n  ]\n}\n";
+  EXPECT_EQ(LoadWith(old), "used");
+  CheckpointStore store(Dir());
+  EXPECT_EQ(store.Save(Parts(3)), 3u);
+  EXPECT_EQ(store.Kept(), (std::vector<uint64_t>{1, 2, 3}));
+  EXPECT_EQ(store.LoadNewestValid()->seq, 3u);
+
+  // An empty list is a valid manifest: nothing to load, nothing to warn about.
+  WriteRaw(dir_ / "MANIFEST.json", "{\n  \"format\": 1,\n  \"checkpoints\": []\n}\n");
+  EXPECT_FALSE(store.LoadNewestValid().has_value());
+  EXPECT_TRUE(store.Warnings().empty()) << JoinLines(store.Warnings());
+  EXPECT_TRUE(store.Kept().empty());
+}
+
+TEST_F(CheckpointStoreTest, SaveWritesTheManifestKeysInTheirDocumentedOrder) {
+  SaveTwo();
+  const auto m = nlohmann::ordered_json::parse(Slurp(dir_ / "MANIFEST.json"));
+  const auto keys = [](const nlohmann::ordered_json& object) {
+    std::vector<std::string> out;
+    for (const auto& item : object.items()) out.push_back(item.key());
+    return out;
+  };
+  EXPECT_EQ(keys(m), (std::vector<std::string>{"format", "checkpoints"}));
+  const auto& c = m.at("checkpoints").at(1);
+  EXPECT_EQ(keys(c), (std::vector<std::string>{"seq", "unix_time", "parts"}));
+  EXPECT_EQ(keys(c.at("parts")), (std::vector<std::string>{"learner", "ledger"}));
+  EXPECT_EQ(keys(c.at("parts").at("ledger")), (std::vector<std::string>{"file", "size", "sha256"}));
+}
+
+TEST_F(CheckpointStoreTest, ManifestSchemaViolationsAreRefusedAndTheDirectoryScanned) {
+  SaveTwo();
+  const auto valid = nlohmann::json::parse(Slurp(dir_ / "MANIFEST.json"));
+  using Json = nlohmann::json;
+  const std::vector<std::pair<std::string, std::function<void(Json&)>>> mutations = {
+      {"root is an array", [](Json& m) { m = Json::array({m}); }},
+      {"root is a string", [](Json& m) { m = "manifest"; }},
+      {"no format", [](Json& m) { m.erase("format"); }},
+      {"format 2", [](Json& m) { m["format"] = 2; }},
+      {"format \"1\"", [](Json& m) { m["format"] = "1"; }},
+      {"format 1.0", [](Json& m) { m["format"] = 1.0; }},
+      {"format true", [](Json& m) { m["format"] = true; }},
+      {"no checkpoints", [](Json& m) { m.erase("checkpoints"); }},
+      {"checkpoints an object", [](Json& m) { m["checkpoints"] = Json::object(); }},
+      {"checkpoints null", [](Json& m) { m["checkpoints"] = nullptr; }},
+      {"entry a number", [](Json& m) { m["checkpoints"][1] = 2; }},
+      {"no seq", [](Json& m) { m["checkpoints"][1].erase("seq"); }},
+      {"seq 0", [](Json& m) { m["checkpoints"][1]["seq"] = 0; }},
+      {"seq -2", [](Json& m) { m["checkpoints"][1]["seq"] = -2; }},
+      {"seq 2.5", [](Json& m) { m["checkpoints"][1]["seq"] = 2.5; }},
+      {"seq \"2\"", [](Json& m) { m["checkpoints"][1]["seq"] = "2"; }},
+      {"seq not increasing", [](Json& m) { m["checkpoints"][1]["seq"] = 1; }},
+      {"no unix_time", [](Json& m) { m["checkpoints"][1].erase("unix_time"); }},
+      {"unix_time a string", [](Json& m) { m["checkpoints"][1]["unix_time"] = "now"; }},
+      {"unix_time 1.5", [](Json& m) { m["checkpoints"][1]["unix_time"] = 1.5; }},
+      {"no parts", [](Json& m) { m["checkpoints"][1].erase("parts"); }},
+      {"parts empty", [](Json& m) { m["checkpoints"][1]["parts"] = Json::object(); }},
+      {"parts an array", [](Json& m) { m["checkpoints"][1]["parts"] = Json::array({1}); }},
+      {"part name a/b",
+       [](Json& m) {
+         m["checkpoints"][1]["parts"]["a/b"] = m["checkpoints"][1]["parts"]["ledger"];
+       }},
+      {"part name .x",
+       [](Json& m) {
+         m["checkpoints"][1]["parts"][".x"] = m["checkpoints"][1]["parts"]["ledger"];
+       }},
+      {"part a string",
+       [](Json& m) { m["checkpoints"][1]["parts"]["ledger"] = "ckpt-000002.ledger"; }},
+      {"no file", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"].erase("file"); }},
+      {"file empty", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"]["file"] = ""; }},
+      {"file ..", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"]["file"] = ".."; }},
+      {"file in a directory",
+       [](Json& m) { m["checkpoints"][1]["parts"]["ledger"]["file"] = "../ckpt-000002.ledger"; }},
+      {"file a number", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"]["file"] = 7; }},
+      {"no size", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"].erase("size"); }},
+      {"size -1", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"]["size"] = -1; }},
+      {"size 1.5", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"]["size"] = 1.5; }},
+      {"size a string", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"]["size"] = "17"; }},
+      {"no sha256", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"].erase("sha256"); }},
+      {"sha256 uppercase",
+       [](Json& m) {
+         auto& sha = m["checkpoints"][1]["parts"]["ledger"]["sha256"];
+         std::string upper = sha.get<std::string>();
+         for (char& ch : upper)
+           ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+         sha = upper;
+       }},
+      {"sha256 short",
+       [](Json& m) {
+         auto& sha = m["checkpoints"][1]["parts"]["ledger"]["sha256"];
+         sha = sha.get<std::string>().substr(1);
+       }},
+      {"sha256 a number", [](Json& m) { m["checkpoints"][1]["parts"]["ledger"]["sha256"] = 5; }},
+  };
+  for (const auto& [what, mutate] : mutations) {
+    Json m = valid;
+    mutate(m);
+    EXPECT_EQ(LoadWith(m.dump()), "refused") << what << ": " << m.dump();
+  }
+  // Spellings a JSON value cannot be mutated into.
+  const std::string text = valid.dump();
+  const std::string seq2 = "\"seq\":2";
+  const std::string size2 = "\"size\":" + std::to_string(LedgerBytes(2).size());
+  for (const auto& [what, bad] : std::vector<std::pair<std::string, std::string>>{
+           {"seq past uint64", Replaced(text, seq2, "\"seq\":18446744073709551616")},
+           {"size -0", Replaced(text, size2, "\"size\":-0")},
+           {"unix_time past int64",
+            Replaced(text, "\"unix_time\":", "\"unix_time\":9223372036854775808,\"x\":")},
+           {"size 17e0", Replaced(text, size2, size2 + "e0")},
+           {"nested 33 deep",
+            Replaced(text, "{\"checkpoints\"", "{\"x\":" + Nested(33) + ",\"checkpoints\"")},
+           {"a part listed twice",
+            Replaced(text, "\"parts\":{",
+                     "\"parts\":{\"ledger\":" + valid["checkpoints"][0]["parts"]["ledger"].dump() +
+                         ",")},
+           {"a comment", "/* MANIFEST */" + text},
+           {"two documents", text + text},
+           {"a control character in a string",
+            Replaced(text, "ckpt-000002.ledger", "ckpt-000002\x01.ledger")},
+           {"a lone surrogate", Replaced(text, "ckpt-000002.ledger", "ckpt-\\udc00.ledger")},
+       }) {
+    EXPECT_EQ(LoadWith(bad), "refused") << what << ": " << bad;
+  }
+}
+
+TEST_F(CheckpointStoreTest, ManifestVariationsWithinTheSchemaAreUsed) {
+  SaveTwo();
+  const auto valid = nlohmann::json::parse(Slurp(dir_ / "MANIFEST.json"));
+  EXPECT_EQ(LoadWith(valid.dump()), "used");         // no whitespace, keys sorted
+  EXPECT_EQ(LoadWith(valid.dump(4, '\t')), "used");  // tabs
+  EXPECT_EQ(LoadWith(" \r\n" + valid.dump() + "\r\n\t "), "used");
+  // Fields a later version might add are ignored, at every level.
+  nlohmann::json extra = valid;
+  extra["written_by"] = {{"version", "9.9"}, {"hosts", {"a", "b"}}};
+  extra["checkpoints"][1]["note"] = nullptr;
+  extra["checkpoints"][1]["parts"]["ledger"]["compression"] = false;
+  extra["checkpoints"][1]["parts"]["ledger"]["ratio"] = 0.5e-3;
+  EXPECT_EQ(LoadWith(extra.dump()), "used");
+  nlohmann::json before_1970 = valid;
+  before_1970["checkpoints"][1]["unix_time"] = -86400;
+  EXPECT_EQ(LoadWith(before_1970.dump()), "used");
+  const std::string text = valid.dump();
+  EXPECT_EQ(
+      LoadWith(Replaced(text, "{\"checkpoints\"", "{\"x\":" + Nested(32) + ",\"checkpoints\"")),
+      "used");  // as deep as earlier versions read
+  EXPECT_EQ(LoadWith(Replaced(text, "\"ledger\":{", "\"\\u006cedger\":{")), "used");  // escaped key
+}
+
+// Refused since nlohmann_json reads the manifest; earlier versions used the first of duplicate
+// keys (but refused a part listed twice), took bytes that are not UTF-8 as they were, and skipped
+// unknown fields whatever their numbers. No version wrote any of these.
+TEST_F(CheckpointStoreTest, ManifestWithDuplicateKeysBadUtf8OrOverflowingNumbersIsRefused) {
+  SaveTwo();
+  const std::string text = nlohmann::json::parse(Slurp(dir_ / "MANIFEST.json")).dump();
+  EXPECT_EQ(LoadWith(Replaced(text, "\"seq\":2", "\"seq\":2,\"seq\":3")), "refused");
+  EXPECT_EQ(LoadWith(Replaced(text, "{\"checkpoints\"", "{\"format\":1,\"checkpoints\"")),
+            "refused");
+  EXPECT_EQ(LoadWith(Replaced(text, "{\"checkpoints\"", "{\"x\":1e400,\"checkpoints\"")),
+            "refused");
+  WriteRaw(dir_ / "ckpt-\xff.ledger", LedgerBytes(2));
+  EXPECT_EQ(LoadWith(Replaced(text, "ckpt-000002.ledger", "ckpt-\xff.ledger")), "refused");
+}
+
+TEST_F(CheckpointStoreTest, ManifestWithEscapedAndUnicodeFileNamesLoadsAndSaveKeepsThem) {
+  const std::string learner_file = "we\"ird\\ name \u00fc\u6f22 \U0001F600.learner";
+  const std::string ledger_file = "tab\there\x01.ledger";
+  WriteRaw(dir_ / learner_file, LearnerBytes(1));
+  WriteRaw(dir_ / ledger_file, LedgerBytes(1));
+  const auto part = [](const std::string& quoted_file, const std::string& bytes) {
+    return R"({"file": )" + quoted_file + R"(, "size": )" + std::to_string(bytes.size()) +
+           R"(, "sha256": ")" + Sha256Hex(bytes) + R"("})";
+  };
+  // \u escapes (one a surrogate pair), literal UTF-8 (漢), and an escaped part name.
+  const std::string manifest =
+      R"({"format": 1, "checkpoints": [{"seq": 7, "unix_time": 0, "parts": {"\u006cearner": )" +
+      part(R"("we\"ird\\ name \u00fc漢 \ud83d\ude00.learner")", LearnerBytes(1)) +
+      R"(, "ledger": )" + part(R"("tab\there\u0001.ledger")", LedgerBytes(1)) + "}}]}";
+  WriteRaw(dir_ / "MANIFEST.json", manifest);
+  CheckpointStore store(Dir(), 2);
+  auto loaded = store.LoadNewestValid();
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->seq, 7u);
+  EXPECT_EQ(loaded->parts.at("learner"), LearnerBytes(1));
+  EXPECT_EQ(loaded->parts.at("ledger"), LedgerBytes(1));
+  EXPECT_TRUE(store.Warnings().empty()) << JoinLines(store.Warnings());
+
+  // Save writes the names back (escaped its own way); they read back the same.
+  EXPECT_EQ(store.Save(Parts(2)), 8u);
+  EXPECT_EQ(store.Kept(), (std::vector<uint64_t>{7, 8}));
+  const auto m = nlohmann::json::parse(Slurp(dir_ / "MANIFEST.json"));
+  EXPECT_EQ(m.at("checkpoints").at(0).at("parts").at("learner").at("file"), learner_file);
+  EXPECT_EQ(m.at("checkpoints").at(0).at("parts").at("ledger").at("file"), ledger_file);
+  fs::remove(dir_ / "ckpt-000008.learner");
+  loaded = store.LoadNewestValid();
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->seq, 7u);
+  EXPECT_EQ(loaded->parts.at("learner"), LearnerBytes(1));
+}
+
+TEST_F(CheckpointStoreTest, EveryTruncationOfTheManifestIsRefused) {
+  SaveTwo();
+  const std::string text = Slurp(dir_ / "MANIFEST.json");
+  const size_t end = text.rfind('}');
+  ASSERT_NE(end, std::string::npos);
+  for (size_t n = 0; n < end; ++n) {
+    ASSERT_EQ(LoadWith(text.substr(0, n)), "refused") << "first " << n << " bytes";
+  }
+  EXPECT_EQ(LoadWith(text.substr(0, end + 1)), "used");
 }
 
 TEST_F(CheckpointStoreTest, ScanSkipsACheckpointLackingAPartOthersHave) {
