@@ -14,6 +14,7 @@
 #include "pursuit/services/child_process.hpp"
 #include "pursuit/services/coordinator.hpp"
 #include "pursuit/services/experiment.hpp"
+#include "pursuit/services/report.hpp"
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/services/topics.hpp"
 #include "pursuit/transport/request_reply.hpp"
@@ -94,7 +95,7 @@ int RunProbe(ProbeArgs& args) {
       std::printf("%s\n", result.dump(2).c_str());
     } else {
       const auto num = [&](const char* k) {
-        return result[k].is_number() ? std::to_string(result[k].get<double>()) : std::string("-");
+        return services::FormatMetric(result.value(k, nlohmann::json()));
       };
       std::printf("probe %s of %s\n  pendulum model: r %s, rmse %s rad/s^2\n"
                   "  static model:   r %s, rmse %s rad/s^2\nstored: %s (plot %s)\n",

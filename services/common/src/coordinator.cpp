@@ -606,9 +606,8 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
                             core::Mix64(experiment.seed + 1), 600.0);
       result.erase("trace");
       point["result"] = result;
-      log->info("evaluation after {} episodes ({} steps): lag {} s, success {}", episodes_done,
-                env_steps, result.value("lag_s", nlohmann::json()).dump(),
-                result.value("success_mean", nlohmann::json()).dump());
+      log->info("evaluation after {} episodes ({} steps): {}", episodes_done, env_steps,
+                FormatMetrics(result, experiment.train.scenario));
     } catch (const std::exception& e) {  // the run goes on; the point records why it is empty
       log->warn("evaluation after {} episodes failed: {}", episodes_done, e.what());
       point["error"] = e.what();

@@ -18,13 +18,6 @@ const robots::Robot* RobotOf(const std::string& scenario) {
   return robots::Robots().FindForScenario(scenario);
 }
 
-std::string Num(const nlohmann::json& v) {
-  if (!v.is_number()) return "-";
-  std::ostringstream os;
-  os << std::setprecision(3) << v.get<double>();
-  return os.str();
-}
-
 std::string SafeName(std::string s) {
   for (auto& c : s) {
     if (c == '/' || c == ' ') c = '-';
@@ -33,6 +26,32 @@ std::string SafeName(std::string s) {
 }
 
 }  // namespace
+
+std::string FormatMetric(const nlohmann::json& value) {
+  if (value.is_null()) return "unmeasured";
+  if (!value.is_number()) return "-";
+  if (value.is_number_integer()) return value.dump();
+  const double v = value.get<double>();
+  std::ostringstream os;
+  if (std::abs(v) >= 1000.0) {
+    os << std::fixed << std::setprecision(0) << v;  // 1024, not 1.02e+03
+  } else {
+    os << std::setprecision(3) << v;
+  }
+  return os.str();
+}
+
+std::string FormatMetrics(const nlohmann::json& result, const std::string& scenario) {
+  std::string out;
+  const robots::Robot* robot = RobotOf(scenario);
+  if (robot == nullptr) return out;
+  for (const auto& m : robot->TableColumns()) {
+    if (!result.contains(m)) continue;
+    if (!out.empty()) out += ", ";
+    out += m + " " + FormatMetric(result[m]);
+  }
+  return out;
+}
 
 std::string FormatEvalTable(const nlohmann::json& eval_by_policy) {
   // One table per robot, in registration order: each robot has its own metrics. Columns carry
@@ -45,7 +64,7 @@ std::string FormatEvalTable(const nlohmann::json& eval_by_policy) {
       for (const auto& [scenario, r] : scenarios.items()) {
         if (RobotOf(scenario) != robot.get()) continue;
         std::vector<std::string> row{policy, scenario};
-        for (const auto& m : names) row.push_back(r.contains(m) ? Num(r[m]) : "-");
+        for (const auto& m : names) row.push_back(r.contains(m) ? FormatMetric(r[m]) : "-");
         rows.push_back(std::move(row));
       }
     }
@@ -90,10 +109,10 @@ void WriteEvalCurve(coord::RunDirectory& run, const nlohmann::json& c, std::ostr
      << c.value("scenario", "") << ")\n\n";
   if (c.contains("first_lag_within_one_period")) {
     const auto& f = c["first_lag_within_one_period"];
-    md << "- lag within one control period (" << Num(c["control_period_s"]) << " s): "
+    md << "- lag within one control period (" << FormatMetric(c["control_period_s"]) << " s): "
        << (f.is_null() ? std::string("not reached")
-                       : "after " + Num(f["env_steps"]) + " steps, " + Num(f["train_s"]) +
-                             " s of training")
+                       : "after " + FormatMetric(f["env_steps"]) + " steps, " +
+                             FormatMetric(f["train_s"]) + " s of training")
        << "\n\n";
   }
   if (steps.empty()) return;
@@ -113,7 +132,7 @@ void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
   md << "# " << report.value("experiment", "run") << "\n\n";
   md << "- environment steps: " << report.value("env_steps", 0) << "\n";
   md << "- episodes: " << report.value("episodes", 0) << "\n";
-  md << "- wall time: " << Num(report.value("wall_s", nlohmann::json())) << " s\n\n";
+  md << "- wall time: " << FormatMetric(report.value("wall_s", nlohmann::json())) << " s\n\n";
   if (!curve.empty()) {
     std::vector<double> x;
     std::vector<double> y;

@@ -5,6 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+#include <vector>
+
 #include "pursuit/coord/run_directory.hpp"
 
 namespace pursuit::services {
@@ -13,7 +16,13 @@ namespace pursuit::services {
 void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
                       const std::vector<std::vector<double>>& curve);
 
-// One line per (policy, scenario) with the head metrics, for terminals.
+// One table per robot, one line per (policy, scenario) with that robot's metrics under their
+// whole names, for terminals.
 std::string FormatEvalTable(const nlohmann::json& eval_by_policy);
+
+// A metric at 3 significant digits; "unmeasured" for null (e.g. a lag where nothing moved).
+std::string FormatMetric(const nlohmann::json& value);
+// "name value, ..." of the metrics the scenario's robot tabulates, for logs.
+std::string FormatMetrics(const nlohmann::json& result, const std::string& scenario);
 
 }  // namespace pursuit::services
