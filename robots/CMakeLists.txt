@@ -14,7 +14,15 @@ set_target_properties(pursuit_robot_api PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(pursuit_robot_head
   head/src/head_robot.cpp
+  head/src/head_defaults.cpp
   head/src/head_scenario.cpp
+  head/src/head_servo.cpp
+  head/src/head_world.cpp
+  head/src/hand_target.cpp
+  head/src/bullseye_render.cpp
+  head/src/board_texture.cpp
+  head/src/head_camera.cpp
+  head/src/head_env.cpp
   head/src/head_trace.cpp
   head/src/head_probe.cpp
   head/src/head_plots.cpp)
@@ -22,17 +30,25 @@ add_library(pursuit::robot_head ALIAS pursuit_robot_head)
 target_include_directories(pursuit_robot_head PUBLIC head/include)
 target_link_libraries(pursuit_robot_head
   PUBLIC pursuit::robot_api
-  PRIVATE pursuit::warnings)
+  PRIVATE opencv_imgproc pursuit::warnings)
+set_target_properties(pursuit_robot_head PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(pursuit_robot_snake
   snake/src/snake_robot.cpp
+  snake/src/snake_config.cpp
   snake/src/snake_scenario.cpp
+  snake/src/snake_gait.cpp
+  snake/src/snake_track.cpp
+  snake/src/snake_world.cpp
+  snake/src/snake_camera.cpp
+  snake/src/snake_env.cpp
   snake/src/snake_trace.cpp)
 add_library(pursuit::robot_snake ALIAS pursuit_robot_snake)
 target_include_directories(pursuit_robot_snake PUBLIC snake/include)
 target_link_libraries(pursuit_robot_snake
   PUBLIC pursuit::robot_api
-  PRIVATE opencv_imgcodecs pursuit::warnings)
+  PRIVATE opencv_imgproc opencv_imgcodecs pursuit::warnings)
+set_target_properties(pursuit_robot_snake PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(pursuit_robots builtin_robots.cpp)
 add_library(pursuit::robots ALIAS pursuit_robots)

@@ -10,7 +10,7 @@ target_link_libraries(pursuit_ppo_bench PRIVATE pursuit::learn benchmark::benchm
 
 # Snake baseline: gait-steer on SnakeEnv in-process; success rate, episode length and steps/s.
 add_executable(pursuit_snake_baseline_bench snake_baseline_bench.cpp)
-target_link_libraries(pursuit_snake_baseline_bench PRIVATE pursuit::learn pursuit::sim
+target_link_libraries(pursuit_snake_baseline_bench PRIVATE pursuit::learn pursuit::robots
   pursuit::perception CLI11::CLI11 pursuit::warnings)
 
 # Checkpoint store: Save and LoadNewestValid of an N MiB learner part, MiB/s.
@@ -30,10 +30,11 @@ target_link_libraries(pursuit_wfnn_head_study PRIVATE pursuit::services CLI11::C
   pursuit::warnings)
 
 # Simulated worlds: head render and step, snake step, physics and ray cast, per frame or step.
-# White-box (private classes of libs/sim/src), like the sim unit tests.
+# White-box (private classes of the robots' worlds), like the robots' unit tests.
 add_executable(pursuit_sim_bench sim_step_bench.cpp)
-target_include_directories(pursuit_sim_bench PRIVATE ${PROJECT_SOURCE_DIR}/libs/sim/src)
-target_link_libraries(pursuit_sim_bench PRIVATE pursuit::sim PkgConfig::ODE opencv_core
+target_include_directories(pursuit_sim_bench PRIVATE ${PROJECT_SOURCE_DIR}/robots/head/src
+  ${PROJECT_SOURCE_DIR}/robots/snake/src)
+target_link_libraries(pursuit_sim_bench PRIVATE pursuit::robots PkgConfig::ODE opencv_core
   benchmark::benchmark pursuit::warnings)
 
 # Head template tracking: matchTemplate in the search window and over the frame, Track().

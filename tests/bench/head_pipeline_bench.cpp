@@ -25,7 +25,7 @@
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/services/topics.hpp"
-#include "pursuit/sim/head_env.hpp"
+#include "pursuit/robots/head/head_env.hpp"
 
 namespace {
 

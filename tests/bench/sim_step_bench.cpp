@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "head_camera.hpp"
-#include "pursuit/sim/head_env.hpp"
-#include "pursuit/sim/snake_env.hpp"
+#include "pursuit/robots/head/head_env.hpp"
+#include "pursuit/robots/snake/snake_env.hpp"
 #include "snake_camera.hpp"
 #include "snake_world.hpp"
 

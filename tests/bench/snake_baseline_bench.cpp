@@ -18,7 +18,7 @@
 #include "pursuit/core/seeding.hpp"
 #include "pursuit/learn/snake_controllers.hpp"
 #include "pursuit/perception/snake_features.hpp"
-#include "pursuit/sim/snake_env.hpp"
+#include "pursuit/robots/snake/snake_env.hpp"
 
 namespace {
 

@@ -49,7 +49,7 @@
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/robots/head/head_probe.hpp"
 #include "pursuit/robots/head/head_scenario.hpp"
-#include "pursuit/sim/head_env.hpp"
+#include "pursuit/robots/head/head_env.hpp"
 
 namespace {
 

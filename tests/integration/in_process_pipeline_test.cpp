@@ -10,7 +10,7 @@
 #include "pursuit/learn/policy_registry.hpp"
 #include "pursuit/robots/head/head_scenario.hpp"
 #include "pursuit/services/experiment.hpp"
-#include "pursuit/sim/head_env.hpp"
+#include "pursuit/robots/head/head_env.hpp"
 
 namespace pursuit {
 

@@ -1,4 +1,4 @@
-#include "ode_handles.hpp"
+#include "pursuit/sim/ode_handles.hpp"
 
 #include <mutex>
 

@@ -11,7 +11,7 @@
 #include "pursuit/robots/head/head_probe.hpp"
 #include "pursuit/robots/head/head_scenario.hpp"
 #include "pursuit/robots/head/head_trace.hpp"
-#include "pursuit/sim/head_env.hpp"
+#include "pursuit/robots/head/head_env.hpp"
 
 namespace pursuit::robots::head {
 

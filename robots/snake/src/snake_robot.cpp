@@ -6,7 +6,7 @@
 #include "pursuit/perception/snake_features.hpp"
 #include "pursuit/robots/snake/snake_scenario.hpp"
 #include "pursuit/robots/snake/snake_trace.hpp"
-#include "pursuit/sim/snake_env.hpp"
+#include "pursuit/robots/snake/snake_env.hpp"
 
 namespace pursuit::robots::snake {
 

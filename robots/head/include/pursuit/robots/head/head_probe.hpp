@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "pursuit/learn/policy.hpp"
-#include "pursuit/sim/head_config.hpp"
+#include "pursuit/robots/head/head_config.hpp"
 
 namespace pursuit::robots::head {
 

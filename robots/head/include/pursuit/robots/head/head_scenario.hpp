@@ -17,7 +17,7 @@
 
 #include "pursuit/core/config_node.hpp"
 #include "pursuit/learn/head_controllers.hpp"
-#include "pursuit/sim/head_config.hpp"
+#include "pursuit/robots/head/head_config.hpp"
 
 namespace pursuit::robots::head {
 

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "pursuit/core/config_node.hpp"
-#include "pursuit/sim/snake_config.hpp"
+#include "pursuit/robots/snake/snake_config.hpp"
 
 namespace pursuit::robots::snake {
 
