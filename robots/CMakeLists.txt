@@ -23,6 +23,8 @@ add_library(pursuit_robot_head
   head/src/board_texture.cpp
   head/src/head_camera.cpp
   head/src/head_env.cpp
+  head/src/head_features.cpp
+  head/src/head_controllers.cpp
   head/src/head_trace.cpp
   head/src/head_probe.cpp
   head/src/head_plots.cpp)
@@ -42,6 +44,8 @@ add_library(pursuit_robot_snake
   snake/src/snake_world.cpp
   snake/src/snake_camera.cpp
   snake/src/snake_env.cpp
+  snake/src/snake_features.cpp
+  snake/src/snake_controllers.cpp
   snake/src/snake_trace.cpp)
 add_library(pursuit::robot_snake ALIAS pursuit_robot_snake)
 target_include_directories(pursuit_robot_snake PUBLIC snake/include)

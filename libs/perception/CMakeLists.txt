@@ -1,8 +1,6 @@
 add_library(pursuit_perception
   src/bullseye.cpp
-  src/template_tracker.cpp
-  src/head_features.cpp
-  src/snake_features.cpp)
+  src/template_tracker.cpp)
 add_library(pursuit::perception ALIAS pursuit_perception)
 target_include_directories(pursuit_perception PUBLIC include)
 target_link_libraries(pursuit_perception

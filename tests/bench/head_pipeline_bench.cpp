@@ -16,8 +16,8 @@
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/core/seeding.hpp"
-#include "pursuit/learn/policy_registry.hpp"
-#include "pursuit/perception/head_features.hpp"
+#include "pursuit/robots/head/head_robot.hpp"
+#include "pursuit/robots/head/head_features.hpp"
 #include "pursuit/robots/head/head_scenario.hpp"
 #include "pursuit/services/child_process.hpp"
 #include "pursuit/services/coordinator.hpp"
@@ -31,18 +31,11 @@ namespace {
 
 using namespace pursuit;
 
-// The hand-coded head controllers' calibration for `config`.
-learn::PolicyOptions HeadOptions(const sim::HeadScenarioConfig& config) {
-  learn::PolicyOptions options;
-  options.head = robots::head::HeadCalibration(config);
-  return options;
-}
-
 constexpr const char* kScenario = "head/swing";
 
 double InProcessStepsPerSecond(int episodes, int envs, uint64_t run_seed) {
   const auto config = robots::head::BuildHeadScenario(kScenario, "", "bench");
-  auto policy = learn::MakePolicy("tpm", HeadOptions(config));
+  auto policy = robots::head::MakeHeadBaseline("tpm", config);
   struct Slot {
     std::unique_ptr<sim::HeadEnv> env;
     perception::HeadFeatureExtractor features{perception::HeadFeatureConfig{}};

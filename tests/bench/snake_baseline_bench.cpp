@@ -16,8 +16,8 @@
 
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/seeding.hpp"
-#include "pursuit/learn/snake_controllers.hpp"
-#include "pursuit/perception/snake_features.hpp"
+#include "pursuit/robots/snake/snake_controllers.hpp"
+#include "pursuit/robots/snake/snake_features.hpp"
 #include "pursuit/robots/snake/snake_env.hpp"
 
 namespace {

@@ -40,11 +40,11 @@
 #include "pursuit/core/seeding.hpp"
 #include "pursuit/eval/head_metrics.hpp"
 #include "pursuit/eval/summary.hpp"
-#include "pursuit/learn/head_controllers.hpp"
-#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/robots/head/head_controllers.hpp"
+#include "pursuit/robots/head/head_robot.hpp"
 #include "pursuit/learn/wfnn.hpp"
 #include "pursuit/learn/wfnn_q_function.hpp"
-#include "pursuit/perception/head_features.hpp"
+#include "pursuit/robots/head/head_features.hpp"
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/robots/head/head_probe.hpp"
@@ -152,9 +152,7 @@ class LinearHeadController final : public learn::Policy {
 
 std::unique_ptr<learn::Policy> MakeBaseline(const std::string& spec,
                                             const sim::HeadScenarioConfig& scenario) {
-  learn::PolicyOptions options;
-  options.head = robots::head::HeadCalibration(scenario);
-  if (spec.rfind("linear:", 0) != 0) return learn::MakePolicy(spec, options);
+  if (spec.rfind("linear:", 0) != 0) return robots::head::MakeHeadBaseline(spec, scenario);
   std::vector<double> c;
   std::stringstream in(spec.substr(7));
   for (std::string item; std::getline(in, item, ',');) c.push_back(std::stod(item));
@@ -162,7 +160,8 @@ std::unique_ptr<learn::Policy> MakeBaseline(const std::string& spec,
     throw core::UsageError("--baseline " + spec + ": linear takes 4 coefficients " +
                            "(theta, theta_dot, x, dx), e.g. linear:-0.41,0.96,1.29,0.48");
   }
-  return std::make_unique<LinearHeadController>(c, options.head.focal_px);
+  return std::make_unique<LinearHeadController>(
+      c, robots::head::HeadCalibration(scenario).focal_px);
 }
 
 struct Evaluation {

@@ -5,21 +5,14 @@
 
 #include <cmath>
 
-#include "pursuit/learn/head_controllers.hpp"
-#include "pursuit/perception/head_features.hpp"
-#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/robots/head/head_controllers.hpp"
+#include "pursuit/robots/head/head_features.hpp"
+#include "pursuit/robots/head/head_robot.hpp"
 #include "pursuit/robots/head/head_scenario.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/robots/head/head_env.hpp"
 
 namespace pursuit {
-
-// The hand-coded head controllers' calibration for `config`.
-learn::PolicyOptions HeadOptions(const sim::HeadScenarioConfig& config) {
-  learn::PolicyOptions options;
-  options.head = pursuit::robots::head::HeadCalibration(config);
-  return options;
-}
 namespace {
 
 struct EpisodeStats {
@@ -34,7 +27,7 @@ EpisodeStats RunEpisode(const std::string& scenario, const std::string& policy_n
   const auto config = robots::head::BuildHeadScenario(scenario, "", "test");
   sim::HeadEnv env(config);
   perception::HeadFeatureExtractor features(perception::HeadFeatureConfig{});
-  auto policy = learn::MakePolicy(policy_name, HeadOptions(config));
+  auto policy = robots::head::MakeHeadBaseline(policy_name, config);
   env.Reset(seed);
   EpisodeStats stats;
   for (int t = 0; t < env.MaxSteps(); ++t) {

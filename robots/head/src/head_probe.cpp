@@ -4,7 +4,7 @@
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/eval/probe.hpp"
-#include "pursuit/learn/head_controllers.hpp"
+#include "pursuit/robots/head/head_controllers.hpp"
 #include "pursuit/robots/head/head_scenario.hpp"
 
 namespace pursuit::robots::head {

@@ -6,8 +6,8 @@
 #include "pursuit/core/errors.hpp"
 #include "pursuit/eval/head_metrics.hpp"
 #include "pursuit/eval/summary.hpp"
-#include "pursuit/learn/head_controllers.hpp"
-#include "pursuit/perception/head_features.hpp"
+#include "pursuit/robots/head/head_controllers.hpp"
+#include "pursuit/robots/head/head_features.hpp"
 #include "pursuit/robots/head/head_probe.hpp"
 #include "pursuit/robots/head/head_scenario.hpp"
 #include "pursuit/robots/head/head_trace.hpp"
@@ -81,18 +81,7 @@ class HeadScenario final : public Scenario {
   }
   double ControlPeriodS() const override { return 1.0 / config_.control_hz; }
   std::unique_ptr<learn::Policy> MakeBaseline(const std::string& name) const override {
-    if (name == "tpm") {
-      learn::TpmConfig config;
-      config.head = HeadCalibration(config_);
-      return std::make_unique<learn::TpmController>(config);
-    }
-    if (name == "proportional") {
-      learn::ProportionalConfig config;
-      config.head = HeadCalibration(config_);
-      return std::make_unique<learn::ProportionalController>(config);
-    }
-    throw core::UsageError("policy " + name + " is not a head baseline (known: " +
-                           core::JoinNames(kBaselines) + ")");
+    return MakeHeadBaseline(name, config_);
   }
   std::unique_ptr<Evaluation> MakeEvaluation(int repeats) const override {
     return std::make_unique<HeadEvaluation>(repeats, ControlPeriodS());
@@ -170,5 +159,21 @@ class HeadRobot final : public Robot {
 }  // namespace
 
 std::unique_ptr<Robot> MakeHeadRobot() { return std::make_unique<HeadRobot>(); }
+
+std::unique_ptr<learn::Policy> MakeHeadBaseline(const std::string& name,
+                                                const sim::HeadScenarioConfig& scenario) {
+  if (name == "tpm") {
+    learn::TpmConfig config;
+    config.head = HeadCalibration(scenario);
+    return std::make_unique<learn::TpmController>(config);
+  }
+  if (name == "proportional") {
+    learn::ProportionalConfig config;
+    config.head = HeadCalibration(scenario);
+    return std::make_unique<learn::ProportionalController>(config);
+  }
+  throw core::UsageError("policy " + name + " is not a head baseline (known: " +
+                         core::JoinNames(kBaselines) + ")");
+}
 
 }  // namespace pursuit::robots::head

@@ -2,8 +2,8 @@
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/eval/snake_metrics.hpp"
-#include "pursuit/learn/snake_controllers.hpp"
-#include "pursuit/perception/snake_features.hpp"
+#include "pursuit/robots/snake/snake_controllers.hpp"
+#include "pursuit/robots/snake/snake_features.hpp"
 #include "pursuit/robots/snake/snake_scenario.hpp"
 #include "pursuit/robots/snake/snake_trace.hpp"
 #include "pursuit/robots/snake/snake_env.hpp"

@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "pursuit/core/errors.hpp"
-#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/learn/learners.hpp"
 
 namespace pursuit::learn {
 namespace {
@@ -360,14 +360,10 @@ TEST(WfnnLearner, ActAndTrainStepsRunConcurrently) {
 }
 
 TEST(WfnnLearner, RegistryMakesAnUntrainedHeadLearner) {
-  const auto& names = BuiltInPolicies();
-  EXPECT_NE(std::find(names.begin(), names.end(), "wfnn"), names.end());
-  PolicyOptions options;
-  options.head.max_velocity = 1.5;
-  auto policy = MakePolicy("wfnn", options);
+  auto policy = MakeLearner("wfnn", LearnerSpec{5, {-1.5}, {1.5}, 1.0 / 15.0});
   ASSERT_NE(policy, nullptr);
   EXPECT_EQ(policy->Name(), "wfnn");
-  EXPECT_EQ(policy->ObservationSize(), kHeadObservationSize);
+  EXPECT_EQ(policy->ObservationSize(), 5);
   EXPECT_EQ(policy->ActionSize(), 1);
   EXPECT_EQ(policy->Version(), 0u);
   auto* wfnn = dynamic_cast<WfnnLearner*>(policy.get());

@@ -6,11 +6,18 @@
 // seed's tracking metrics (lag, bias, settle time, overshoot) and the implicit-model probes.
 
 #include <memory>
+#include <string>
 
+#include "pursuit/robots/head/head_config.hpp"
 #include "pursuit/robots/robot.hpp"
 
 namespace pursuit::robots::head {
 
 std::unique_ptr<Robot> MakeHeadRobot();
+
+// A hand-coded head controller ("tpm", "proportional") calibrated for `scenario`; throws
+// core::UsageError listing the known ones for another name.
+std::unique_ptr<learn::Policy> MakeHeadBaseline(const std::string& name,
+                                                const sim::HeadScenarioConfig& scenario);
 
 }  // namespace pursuit::robots::head

@@ -16,7 +16,7 @@
 #include <string>
 
 #include "pursuit/core/config_node.hpp"
-#include "pursuit/learn/head_controllers.hpp"
+#include "pursuit/robots/head/head_controllers.hpp"
 #include "pursuit/robots/head/head_config.hpp"
 
 namespace pursuit::robots::head {

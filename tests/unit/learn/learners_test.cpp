@@ -1,7 +1,7 @@
-// Policy registry: the built-in names, MakePolicy for the snake controller and PPO, and
-// LoadPolicy telling PPO checkpoints, WFNN checkpoints and other files apart.
+// Learners by name: their kinds, untrained ones sized by a scenario's spec, and checkpoints
+// told apart (PPO, WFNN, described or not, other files).
 
-#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/learn/learners.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,7 +15,7 @@
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/learn/ppo_learner.hpp"
-#include "pursuit/learn/snake_controllers.hpp"
+#include "pursuit/learn/checkpoint_description.hpp"
 #include "pursuit/learn/wfnn.hpp"
 
 namespace pursuit::learn {
@@ -64,73 +64,60 @@ PpoConfig PpoShape(int observations, int actions) {
 
 std::string LoadError(const std::string& spec, int observations, int actions) {
   try {
-    LoadPolicy(spec, {}, observations, actions);
+    LoadLearnerCheckpoint(spec, observations, actions);
   } catch (const core::UsageError& e) {
     return e.what();
   }
-  ADD_FAILURE() << "LoadPolicy(" << spec << ") did not throw";
+  ADD_FAILURE() << "LoadLearnerCheckpoint(" << spec << ") did not throw";
   return "";
 }
 
-TEST(PolicyRegistry, BuiltInNamesAreSortedAndComplete) {
-  const auto& names = BuiltInPolicies();
-  EXPECT_EQ(names, (std::vector<std::string>{"gait-steer", "ppo", "proportional", "tpm", "wfnn"}));
-  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
-  for (const auto& name : names) {
-    const auto policy = MakePolicy(name, {});
-    ASSERT_NE(policy, nullptr) << name;
-    EXPECT_EQ(policy->Name(), name);
-  }
-  try {
-    MakePolicy("pid", {});
-    FAIL();
-  } catch (const core::UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find(
-                  "unknown policy 'pid'; known policies: gait-steer, ppo, proportional, tpm, wfnn"),
-              std::string::npos)
-        << e.what();
-  }
+TEST(Learners, AreRegisteredByNameWithWhatKindOfLearnerEachIs) {
+  EXPECT_EQ(LearnerNames(), (std::vector<std::string>{"ppo", "wfnn"}));
+  ASSERT_NE(FindLearner("ppo"), nullptr);
+  EXPECT_TRUE(FindLearner("ppo")->on_policy);
+  EXPECT_FALSE(FindLearner("ppo")->replays);
+  EXPECT_TRUE(FindLearner("wfnn")->replays);
+  EXPECT_EQ(FindLearner("tpm"), nullptr);  // a robot's baseline, not a learner
 }
 
-TEST(PolicyRegistry, GaitSteerUsesTheSnakeOptions) {
-  PolicyOptions options;
-  options.snake.steer_gain = 0.7;
-  options.snake.max_bias = 6.0;
-  const auto policy = MakePolicy("gait-steer", options);
-  auto* gait = dynamic_cast<GaitSteerController*>(policy.get());
-  ASSERT_NE(gait, nullptr);
-  EXPECT_EQ(gait->Config().steer_gain, 0.7);
-  EXPECT_EQ(gait->Config().max_bias, 6.0);
-  EXPECT_EQ(policy->ObservationSize(), kSnakeObservationSize);
-  EXPECT_EQ(policy->ActionSize(), 1);
-  // Same object through LoadPolicy by name.
-  EXPECT_EQ(LoadPolicy("gait-steer", options, kSnakeObservationSize, 1)->Name(), "gait-steer");
+TEST(Learners, AnUntrainedLearnerTakesTheScenariosSpec) {
+  const LearnerSpec head{5, {-1.5}, {1.5}, 1.0 / 15.0};
+  const auto wfnn = MakeLearner("wfnn", head);
+  EXPECT_EQ(wfnn->ObservationSize(), 5);
+  EXPECT_EQ(wfnn->ActionSize(), 1);
+  EXPECT_EQ(dynamic_cast<WfnnLearner*>(wfnn.get())->Config().action_high[0], 1.5);
+  const LearnerSpec snake{49, std::vector<double>(8, -1.0), std::vector<double>(8, 1.0), 0.05};
+  const auto ppo = MakeLearner("ppo", snake);
+  EXPECT_EQ(ppo->ObservationSize(), 49);
+  EXPECT_EQ(ppo->ActionSize(), 8);
 }
 
-TEST(PolicyRegistry, PpoIsAnUntrainedLearnerOfTheOptionsShape) {
-  PolicyOptions options;
-  options.ppo = PpoShape(49, 1);
-  options.ppo.action_low = {-10.0};
-  options.ppo.action_high = {10.0};
-  const auto policy = MakePolicy("ppo", options);
-  auto* ppo = dynamic_cast<PpoLearner*>(policy.get());
-  ASSERT_NE(ppo, nullptr);
-  EXPECT_EQ(policy->ObservationSize(), 49);
-  EXPECT_EQ(policy->ActionSize(), 1);
-  EXPECT_EQ(ppo->Config().action_high[0], 10.0);
-  EXPECT_EQ(ppo->Iterations(), 0);
-  EXPECT_EQ(policy->Version(), 1U);
-  // Defaults: the direct agent's 49 observations and 8 joint actions.
-  EXPECT_EQ(MakePolicy("ppo", {})->ActionSize(), 8);
-  // An invalid configuration says what is wrong.
-  options.ppo.action_size = 0;
-  EXPECT_THROW(MakePolicy("ppo", options), core::ConfigError);
+TEST(Learners, OneThatCannotActInTheSpecSaysWhy) {
+  const LearnerSpec snake{49, {-1.0}, {1.0}, 0.05};
+  EXPECT_NE(LearnerCannotAct("wfnn", snake).find("the scenario observes 49 values"),
+            std::string::npos)
+      << LearnerCannotAct("wfnn", snake);
+  EXPECT_THROW(MakeLearner("wfnn", snake), core::UsageError);
+  EXPECT_NE(LearnerCannotAct("ppo", LearnerSpec{5, {}, {}, 0.1}).find("bounded action"),
+            std::string::npos);
+  EXPECT_NE(LearnerCannotAct("pid", snake).find("known learners: ppo, wfnn"), std::string::npos);
+}
+
+TEST_F(PolicyRegistryFiles, ADescribedCheckpointLoadsLikeItsLearner) {
+  CheckpointDescription d;
+  d.algorithm = "ppo";
+  d.observation_size = 5;
+  const std::string path = Write("described", DescribeCheckpoint(d, PpoBytes(PpoShape(5, 1))));
+  EXPECT_EQ(LoadLearnerCheckpoint(path, 5, 1)->ObservationSize(), 5);
+  const std::string cut = Write("cut", DescribeCheckpoint(d, "").substr(0, 30));
+  EXPECT_NE(LoadError(cut, 5, 1).find("checkpoint description"), std::string::npos);
 }
 
 TEST_F(PolicyRegistryFiles, PpoCheckpointLoadsFrozen) {
   const PpoConfig config = PpoShape(5, 1);
   const std::string path = Write("latest", PpoBytes(config));
-  const auto policy = LoadPolicy(path, {}, 5, 1);
+  const auto policy = LoadLearnerCheckpoint(path, 5, 1);
   auto* ppo = dynamic_cast<PpoLearner*>(policy.get());
   ASSERT_NE(ppo, nullptr);
   EXPECT_FALSE(ppo->Exploration());
@@ -166,7 +153,7 @@ TEST_F(PolicyRegistryFiles, WfnnCheckpointStillLoads) {
   WfnnConfig config;
   const WfnnLearner learner(config);
   const std::string path = Write("wfnn", learner.Serialize());
-  const auto policy = LoadPolicy(path, {}, config.state_size, config.action_size);
+  const auto policy = LoadLearnerCheckpoint(path, config.state_size, config.action_size);
   EXPECT_EQ(policy->Name(), "wfnn");
   const std::string error = LoadError(path, config.state_size + 1, config.action_size);
   EXPECT_NE(error.find("checkpoint " + path + ": wfnn policy expects observation size"),
@@ -182,10 +169,7 @@ TEST_F(PolicyRegistryFiles, OtherFilesAndMissingPathsAreRefused) {
   error = LoadError(Write("empty", ""), 5, 1);
   EXPECT_NE(error.find("not a Pursuit checkpoint"), std::string::npos) << error;
   error = LoadError((dir_ / "missing").string(), 5, 1);
-  EXPECT_NE(error.find("is neither a built-in controller (known: gait-steer, ppo, proportional, "
-                       "tpm, wfnn) nor an existing checkpoint file"),
-            std::string::npos)
-      << error;
+  EXPECT_NE(error.find("missing: no such file"), std::string::npos) << error;
 }
 
 }  // namespace

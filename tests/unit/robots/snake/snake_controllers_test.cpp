@@ -1,7 +1,7 @@
 // gait-steer: bearing from the one-hot row, the bias law (sign, proportionality of the applied
 // offset, saturation and range), the lost-target rule, and the Policy contract.
 
-#include "pursuit/learn/snake_controllers.hpp"
+#include "pursuit/robots/snake/snake_controllers.hpp"
 
 #include <gtest/gtest.h>
 

@@ -21,7 +21,7 @@
 // Cost: about 140-155 us per control step for the whole loop (physics, ray-cast image, features,
 // policy) on an idle core of the development machine.
 
-#include "pursuit/learn/snake_controllers.hpp"
+#include "pursuit/robots/snake/snake_controllers.hpp"
 
 #include <algorithm>
 #include <cmath>

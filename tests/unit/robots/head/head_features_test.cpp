@@ -1,8 +1,8 @@
-#include "pursuit/perception/head_features.hpp"
+#include "pursuit/robots/head/head_features.hpp"
 
 #include <gtest/gtest.h>
 
-#include "scene.hpp"
+#include "../../perception/scene.hpp"
 
 namespace pursuit::perception {
 namespace {

@@ -1,11 +1,12 @@
-#include "pursuit/learn/head_controllers.hpp"
+#include "pursuit/robots/head/head_controllers.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "pursuit/core/errors.hpp"
-#include "pursuit/learn/policy_registry.hpp"
+#include "pursuit/robots/head/head_robot.hpp"
+#include "pursuit/robots/head/head_scenario.hpp"
 
 namespace pursuit::learn {
 namespace {
@@ -69,13 +70,14 @@ TEST(Policies, BatchRowsAreIndependent) {
   EXPECT_EQ(a(0, 0), a(2, 0));
 }
 
-TEST(PolicyRegistry, UnknownNameListsKnownPolicies) {
-  EXPECT_NE(MakePolicy("tpm", {}), nullptr);
+TEST(HeadBaselines, MadeByNameForAScenarioAndUnknownNamesListTheKnownOnes) {
+  const auto config = robots::head::BuildHeadScenario("head/swing", "", "test");
+  EXPECT_EQ(robots::head::MakeHeadBaseline("tpm", config)->Name(), "tpm");
   try {
-    MakePolicy("pid", {});
+    robots::head::MakeHeadBaseline("pid", config);
     FAIL();
   } catch (const core::UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("proportional, tpm, wfnn"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("known: proportional, tpm"), std::string::npos)
         << e.what();
   }
 }

@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <random>
 
-#include "pursuit/learn/head_controllers.hpp"
+#include "pursuit/robots/head/head_controllers.hpp"
 #include "pursuit/learn/wfnn.hpp"
 
 namespace pursuit::learn {

@@ -1,4 +1,4 @@
-#include "pursuit/perception/head_features.hpp"
+#include "pursuit/robots/head/head_features.hpp"
 
 #include <utility>
 

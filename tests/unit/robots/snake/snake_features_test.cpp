@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "pursuit/perception/snake_features.hpp"
+#include "pursuit/robots/snake/snake_features.hpp"
 
 namespace pursuit::perception {
 namespace {

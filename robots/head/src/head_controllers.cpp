@@ -1,4 +1,4 @@
-#include "pursuit/learn/head_controllers.hpp"
+#include "pursuit/robots/head/head_controllers.hpp"
 
 #include <algorithm>
 #include <cmath>

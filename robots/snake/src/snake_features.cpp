@@ -1,4 +1,4 @@
-#include "pursuit/perception/snake_features.hpp"
+#include "pursuit/robots/snake/snake_features.hpp"
 
 #include <cmath>
 #include <stdexcept>
