@@ -25,6 +25,9 @@ add_library(pursuit_robot_head
   head/src/head_env.cpp
   head/src/head_features.cpp
   head/src/head_controllers.cpp
+  head/src/head_metrics.cpp
+  head/src/summary.cpp
+  head/src/probe.cpp
   head/src/head_trace.cpp
   head/src/head_probe.cpp
   head/src/head_plots.cpp)
@@ -46,12 +49,14 @@ add_library(pursuit_robot_snake
   snake/src/snake_env.cpp
   snake/src/snake_features.cpp
   snake/src/snake_controllers.cpp
+  snake/src/snake_metrics.cpp
+  snake/src/snake_view.cpp
   snake/src/snake_trace.cpp)
 add_library(pursuit::robot_snake ALIAS pursuit_robot_snake)
 target_include_directories(pursuit_robot_snake PUBLIC snake/include)
 target_link_libraries(pursuit_robot_snake
   PUBLIC pursuit::robot_api
-  PRIVATE opencv_imgproc opencv_imgcodecs pursuit::warnings)
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio pursuit::warnings)
 set_target_properties(pursuit_robot_snake PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(pursuit_robots builtin_robots.cpp)

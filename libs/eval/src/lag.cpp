@@ -14,7 +14,7 @@
 #include <limits>
 #include <vector>
 
-#include "pursuit/eval/head_metrics.hpp"
+#include "pursuit/eval/lag.hpp"
 
 namespace pursuit::eval {
 namespace {

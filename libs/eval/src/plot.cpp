@@ -5,7 +5,7 @@
 
 #include "pursuit/eval/plot.hpp"
 
-#include "plot_text.hpp"
+#include "pursuit/eval/plot_text.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

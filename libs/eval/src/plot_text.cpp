@@ -1,4 +1,4 @@
-#include "plot_text.hpp"
+#include "pursuit/eval/plot_text.hpp"
 
 #include <opencv2/imgproc.hpp>
 

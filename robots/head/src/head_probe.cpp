@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "pursuit/core/errors.hpp"
-#include "pursuit/eval/probe.hpp"
+#include "pursuit/robots/head/probe.hpp"
 #include "pursuit/robots/head/head_controllers.hpp"
 #include "pursuit/robots/head/head_scenario.hpp"
 

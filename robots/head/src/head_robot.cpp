@@ -4,8 +4,8 @@
 
 #include "head_plots.hpp"
 #include "pursuit/core/errors.hpp"
-#include "pursuit/eval/head_metrics.hpp"
-#include "pursuit/eval/summary.hpp"
+#include "pursuit/robots/head/head_metrics.hpp"
+#include "pursuit/robots/head/summary.hpp"
 #include "pursuit/robots/head/head_controllers.hpp"
 #include "pursuit/robots/head/head_features.hpp"
 #include "pursuit/robots/head/head_probe.hpp"

@@ -1,7 +1,7 @@
 #include "pursuit/robots/snake/snake_robot.hpp"
 
 #include "pursuit/core/errors.hpp"
-#include "pursuit/eval/snake_metrics.hpp"
+#include "pursuit/robots/snake/snake_metrics.hpp"
 #include "pursuit/robots/snake/snake_controllers.hpp"
 #include "pursuit/robots/snake/snake_features.hpp"
 #include "pursuit/robots/snake/snake_scenario.hpp"

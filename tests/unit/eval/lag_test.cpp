@@ -4,7 +4,7 @@
 #include <numbers>
 #include <vector>
 
-#include "pursuit/eval/head_metrics.hpp"
+#include "pursuit/eval/lag.hpp"
 
 namespace pursuit::eval {
 namespace {

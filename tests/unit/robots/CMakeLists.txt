@@ -9,7 +9,7 @@ foreach(robot head snake)
   file(GLOB ${robot}_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${robot}/*_test.cpp")
   pursuit_add_gtest(pursuit_${robot}_tests LABEL unit
     SOURCES ${${robot}_tests}
-    LIBS pursuit::robots opencv_imgproc)
+    LIBS pursuit::robots opencv_imgproc opencv_imgcodecs opencv_videoio)
   target_include_directories(pursuit_${robot}_tests PRIVATE
     ${PROJECT_SOURCE_DIR}/robots/${robot}/src)
 endforeach()

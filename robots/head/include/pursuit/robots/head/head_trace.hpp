@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pursuit/coord/transition_assembler.hpp"
-#include "pursuit/eval/head_metrics.hpp"
+#include "pursuit/robots/head/head_metrics.hpp"
 
 namespace pursuit::robots::head {
 

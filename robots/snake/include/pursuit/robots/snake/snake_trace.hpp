@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "pursuit/coord/transition_assembler.hpp"
-#include "pursuit/eval/snake_metrics.hpp"
-#include "pursuit/eval/snake_view.hpp"
+#include "pursuit/robots/snake/snake_metrics.hpp"
+#include "pursuit/robots/snake/snake_view.hpp"
 
 namespace pursuit::robots::snake {
 

@@ -1,4 +1,4 @@
-#include "pursuit/eval/probe.hpp"
+#include "pursuit/robots/head/probe.hpp"
 
 #include <cmath>
 #include <limits>

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "pursuit/eval/head_metrics.hpp"
+#include "pursuit/robots/head/head_metrics.hpp"
 
 namespace pursuit::eval {
 

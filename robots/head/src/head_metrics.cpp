@@ -21,7 +21,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "pursuit/eval/head_metrics.hpp"
+#include "pursuit/robots/head/head_metrics.hpp"
 
 namespace pursuit::eval {
 namespace {

@@ -1,4 +1,4 @@
-#include "pursuit/eval/snake_view.hpp"
+#include "pursuit/robots/snake/snake_view.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>

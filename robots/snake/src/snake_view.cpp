@@ -8,9 +8,9 @@
 // The video: a cv::VideoWriter opened by extension (snake_view.hpp); each frame is drawn into one
 // reused cv::Mat: view panel | sensor panel over a caption strip.
 
-#include "pursuit/eval/snake_view.hpp"
+#include "pursuit/robots/snake/snake_view.hpp"
 
-#include "plot_text.hpp"
+#include "pursuit/eval/plot_text.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

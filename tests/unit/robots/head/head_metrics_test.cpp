@@ -1,4 +1,4 @@
-#include "pursuit/eval/head_metrics.hpp"
+#include "pursuit/robots/head/head_metrics.hpp"
 
 #include <gtest/gtest.h>
 

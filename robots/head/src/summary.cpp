@@ -1,4 +1,4 @@
-#include "pursuit/eval/summary.hpp"
+#include "pursuit/robots/head/summary.hpp"
 
 #include <cmath>
 #include <limits>

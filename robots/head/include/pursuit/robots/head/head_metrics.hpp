@@ -8,6 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "pursuit/eval/lag.hpp"
+
 namespace pursuit::eval {
 
 // One entry per control step, all vectors the same length.
@@ -46,11 +48,5 @@ struct HeadMetrics {
 };
 
 HeadMetrics ComputeHeadMetrics(const HeadTrace& trace, const HeadMetricOptions& options = {});
-
-// Delay (s, sub-step by parabolic interpolation) at which `follower` best matches `leader`
-// shifted later in time, searched over [0, max_lag_s]. Both are mean-removed first. NaN when
-// either signal is constant.
-double EstimateLagSeconds(std::span<const double> leader, std::span<const double> follower,
-                          double dt, double max_lag_s);
 
 }  // namespace pursuit::eval

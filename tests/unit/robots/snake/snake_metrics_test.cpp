@@ -1,4 +1,4 @@
-#include "pursuit/eval/snake_metrics.hpp"
+#include "pursuit/robots/snake/snake_metrics.hpp"
 
 #include <gtest/gtest.h>
 
