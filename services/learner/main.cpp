@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   AddCommonFlags(app, flags);
   LearnerOptions options;
   app.add_option("--behaviour", options.behaviours,
-                 "policy to host (repeatable; default: every built-in policy)");
+                 "policy to host (repeatable; default: the --experiment's training behaviour, or "
+                 "every known policy without --experiment)");
   std::string experiment;
   app.add_option("--experiment", experiment,
                  "experiment YAML whose `learner` section configures the learning behaviour");
@@ -26,6 +27,9 @@ int main(int argc, char** argv) {
       options.experiment_name = e.name;
       options.experiment_yaml = e.effective_yaml;
       options.trained_scenario = e.train.scenario;
+      // An experiment's learner hosts the behaviour that acts in its training episodes (its
+      // status then lists that learner's counters only), unless --behaviour says otherwise.
+      if (options.behaviours.empty()) options.behaviours = {e.train.behaviour};
       return 0;
     });
     if (rc != 0) return rc;

@@ -14,24 +14,12 @@
 #include "pursuit/services/perception_service.hpp"
 #include "pursuit/services/simulator_service.hpp"
 #include "pursuit/services/topics.hpp"
+#include "hosted_service.hpp"
 
 namespace pursuit::services {
 namespace {
 
-// Runs a service's Run() on its own thread for the lifetime of this object.
-class Hosted {
- public:
-  explicit Hosted(std::unique_ptr<Service> service)
-      : service_(std::move(service)), thread_([this] { service_->Run(); }) {}
-  ~Hosted() {
-    service_->Stop();
-    thread_.join();
-  }
-
- private:
-  std::unique_ptr<Service> service_;
-  std::thread thread_;
-};
+using testing::Hosted;
 
 TEST(RobotPlugin, AToyRobotRunsThroughTheServices) {
   robots::Robots().Add(std::make_unique<testing::ToyRobot>());  // before the services start

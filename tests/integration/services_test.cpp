@@ -16,6 +16,7 @@
 #include "pursuit/services/perception_service.hpp"
 #include "pursuit/services/simulator_service.hpp"
 #include "pursuit/services/topics.hpp"
+#include "hosted_service.hpp"
 #include "test_support.hpp"
 
 namespace pursuit::services {
@@ -23,20 +24,7 @@ namespace {
 
 using testing::Bin;
 
-// Runs a service's Run() on its own thread for the lifetime of this object.
-class Hosted {
- public:
-  explicit Hosted(std::unique_ptr<Service> service)
-      : service_(std::move(service)), thread_([this] { service_->Run(); }) {}
-  ~Hosted() {
-    service_->Stop();
-    thread_.join();
-  }
-
- private:
-  std::unique_ptr<Service> service_;
-  std::thread thread_;
-};
+using testing::Hosted;
 
 // Answers observations addressed to "bad-actor" with a fixed, invalid action.
 class BadActor {
@@ -223,6 +211,38 @@ TEST(Services, StatusListsLiveServiceProcesses) {
   EXPECT_EQ(by_kind["simulator"]["pid"], sim.Pid());
   EXPECT_TRUE(by_kind["simulator"]["counters"].contains("latency_p99_us"));
   EXPECT_TRUE(by_kind["learner"]["schema_ok"]);
+}
+
+// An experiment's learner hosts its training behaviour, and its status lists the counters of
+// the learners it hosts only: none of PPO's for a TPM run, none of WFNN's for a PPO run.
+TEST(Services, ALearnersStatusListsTheCountersOfWhatItHosts) {
+  const std::string dir = testing::FreshDir("learner-counters");
+  std::filesystem::create_directories(dir);
+  const std::string experiments = testing::SourceDir() + "/deploy/experiments/";
+  ChildProcess tpm({Bin("pursuit-learner"), "--domain", "155", "--id", "learner-tpm",
+                    "--experiment", experiments + "head-tpm.yaml"},
+                   dir + "/tpm.log");
+  ChildProcess ppo({Bin("pursuit-learner"), "--domain", "155", "--id", "learner-ppo",
+                    "--experiment", experiments + "snake-direct.yaml"},
+                   dir + "/ppo.log");
+  const auto r = testing::StatusUntil(
+      "155", "--json",
+      [](const std::string& out) {
+        return out.find("learner-tpm") != std::string::npos &&
+               out.find("learner-ppo") != std::string::npos;
+      },
+      kPatienceS);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::map<std::string, nlohmann::json> counters;
+  for (const auto& s : nlohmann::json::parse(r.output.substr(r.output.find('[')))) {
+    counters[s["service_id"]] = s["counters"];
+  }
+  ASSERT_EQ(counters.size(), 2U) << r.output;
+  EXPECT_TRUE(counters["learner-tpm"].contains("transitions_received")) << r.output;
+  EXPECT_FALSE(counters["learner-tpm"].contains("ppo_iterations")) << r.output;
+  EXPECT_FALSE(counters["learner-tpm"].contains("replay_size")) << r.output;
+  EXPECT_TRUE(counters["learner-ppo"].contains("ppo_iterations")) << r.output;
+  EXPECT_FALSE(counters["learner-ppo"].contains("replay_size")) << r.output;
 }
 
 }  // namespace

@@ -62,6 +62,7 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
         std::make_unique<learn::PpoLearner>(learning_.ppo), learning_.ppo_iterations);
     ppo_version_ = ppo_->Learner().Version();
     ppo_watchdog_ = std::thread([this] { PpoWatchdog(); });
+    hosts_ppo_ = true;
   }
   checkpoints_ = std::make_unique<
       transport::Replier<msg::CheckpointRequestPubSubType, msg::CheckpointReplyPubSubType>>(
@@ -457,20 +458,25 @@ msg::CheckpointReply LearnerService::RestoreCheckpoint(const msg::CheckpointRequ
 }
 
 Counters LearnerService::CountersNow() const {
-  const auto wfnn = Wfnn();
-  return {{"actions", static_cast<double>(actions_.load())},
-          {"batches", static_cast<double>(batches_.load())},
-          {"transitions_received", static_cast<double>(transitions_.load())},
-          {"experience_batches", static_cast<double>(experience_batches_.load())},
-          {"duplicate_transitions", static_cast<double>(duplicate_transitions_.load())},
-          {"replay_updates", static_cast<double>(updates_.load())},
-          {"replay_size", wfnn ? static_cast<double>(wfnn->ReplaySize()) : 0.0},
-          {"policy_version", wfnn ? static_cast<double>(wfnn->Version()) : 0.0},
-          {"ppo_iterations", static_cast<double>(ppo_iterations_.load())},
-          {"ppo_version", static_cast<double>(ppo_version_.load())},
-          {"ppo_held_observations", static_cast<double>(ppo_held_count_.load())},
-          {"ppo_entropy", ppo_last_entropy_.load()},
-          {"ppo_kl", ppo_last_kl_.load()}};
+  Counters counters{{"actions", static_cast<double>(actions_.load())},
+                    {"batches", static_cast<double>(batches_.load())},
+                    {"transitions_received", static_cast<double>(transitions_.load())},
+                    {"experience_batches", static_cast<double>(experience_batches_.load())},
+                    {"duplicate_transitions", static_cast<double>(duplicate_transitions_.load())}};
+  // Each hosted learner's own counters, and only those of the learners hosted here.
+  if (const auto wfnn = Wfnn()) {
+    counters.push_back({"replay_updates", static_cast<double>(updates_.load())});
+    counters.push_back({"replay_size", static_cast<double>(wfnn->ReplaySize())});
+    counters.push_back({"policy_version", static_cast<double>(wfnn->Version())});
+  }
+  if (hosts_ppo_) {  // ppo_ itself is guarded by mutex_
+    counters.push_back({"ppo_iterations", static_cast<double>(ppo_iterations_.load())});
+    counters.push_back({"ppo_version", static_cast<double>(ppo_version_.load())});
+    counters.push_back({"ppo_held_observations", static_cast<double>(ppo_held_count_.load())});
+    counters.push_back({"ppo_entropy", ppo_last_entropy_.load()});
+    counters.push_back({"ppo_kl", ppo_last_kl_.load()});
+  }
+  return counters;
 }
 
 learn::Policy& LearnerService::PolicyFor(const std::string& behaviour,

@@ -110,6 +110,7 @@ class LearnerService final : public Service {
   std::thread trainer_;
   std::unique_ptr<learn::PpoOnPolicyHost> ppo_;  // guarded by mutex_
   std::vector<msg::Observation> ppo_held_;       // beyond the batch's quota, until the update
+  std::atomic<bool> hosts_ppo_{false};  // for status: ppo_ is read under mutex_ only
   std::atomic<int64_t> ppo_iterations_{0};
   std::atomic<unsigned> ppo_version_{0};
   std::atomic<uint64_t> ppo_held_count_{0};
