@@ -2,7 +2,8 @@ add_library(pursuit_coord
   src/episode_scheduler.cpp
   src/transition_assembler.cpp
   src/run_directory.cpp
-  src/transition_ledger.cpp)
+  src/transition_ledger.cpp
+  src/run_ledger.cpp)
 add_library(pursuit::coord ALIAS pursuit_coord)
 target_include_directories(pursuit_coord PUBLIC include)
 target_link_libraries(pursuit_coord

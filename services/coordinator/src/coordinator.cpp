@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "pursuit/coord/run_ledger.hpp"
 #include "pursuit/core/checkpoint_store.hpp"
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
@@ -98,8 +99,6 @@ nlohmann::json EvalCurveJson(const Experiment& experiment, const nlohmann::json&
   return curve;
 }
 
-constexpr int kLedgerFormat = 1;
-
 // metrics.csv's rows (the header skipped), for the report's plots of a resumed run.
 std::vector<std::vector<double>> ReadMetricsRows(const std::string& path) {
   std::vector<std::vector<double>> rows;
@@ -168,11 +167,7 @@ ResumePoint LoadResumePoint(const std::string& run_dir) {
   }
   try {
     point.ledger = nlohmann::json::parse(ledger->second);
-    if (point.ledger.value("format", 0) != kLedgerFormat) {
-      throw std::runtime_error("format " + point.ledger.value("format", nlohmann::json()).dump() +
-                               ", expected " + std::to_string(kLedgerFormat));
-    }
-    (void)point.ledger.at("episodes").size();
+    (void)coord::RunLedger::FromJson(point.ledger);  // every field a resume reads
   } catch (const std::exception& e) {
     throw core::UsageError("--resume " + run_dir + ": ledger " +
                            store.PartPath(loaded->seq, "ledger") + " is unusable: " + e.what());
@@ -310,30 +305,29 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   double train_s_before = 0.0;
   nlohmann::json resumes = nlohmann::json::array();
   if (options.resume) {
-    const nlohmann::json& l = options.resume->ledger;
-    if (l.at("seed").get<uint64_t>() != experiment.seed) {
-      throw core::UsageError("--resume: the run's seed is " + l.at("seed").dump() +
+    const coord::RunLedger l = coord::RunLedger::FromJson(options.resume->ledger);
+    if (l.seed != experiment.seed) {
+      throw core::UsageError("--resume: the run's seed is " + std::to_string(l.seed) +
                              "; its episodes' seeds depend on it, so it cannot change (seed=" +
                              std::to_string(experiment.seed) + ")");
     }
-    for (const auto& e : l.at("episodes")) {
-      const auto episode = e.at(0).get<uint64_t>();
-      returns[episode] = e.at(1).get<double>();
-      lengths[episode] = e.at(2).get<uint64_t>();
-      reward_sum += returns[episode];
-      last_100.emplace_back(returns[episode], static_cast<double>(lengths[episode]));
+    returns = l.returns;
+    lengths = l.lengths;
+    for (const auto& [episode, total] : returns) {
+      reward_sum += total;
+      last_100.emplace_back(total, static_cast<double>(lengths[episode]));
       if (last_100.size() > 100) last_100.pop_front();
     }
-    for (const auto& f : l.at("failed")) failed_ids.push_back(f.get<uint64_t>());
-    episodes_done = l.at("episodes_done").get<uint64_t>();
-    env_steps = env_steps_before = l.at("env_steps").get<uint64_t>();
-    published_before = l.at("transitions_published").get<uint64_t>();
+    failed_ids = l.failed;
+    episodes_done = l.episodes_done;
+    env_steps = env_steps_before = l.env_steps;
+    published_before = l.transitions_published;
     committed_before = returns.size();
-    iteration = l.at("metrics_rows").get<int>();
-    batch_reward = l.at("batch_reward").get<double>();
-    batch_episodes = l.at("batch_episodes").get<int>();
-    train_s_before = l.at("train_s").get<double>();
-    resumes = l.value("resumed", nlohmann::json::array());
+    iteration = l.metrics_rows;
+    batch_reward = l.batch_reward;
+    batch_episodes = l.batch_episodes;
+    train_s_before = l.train_s;
+    resumes = l.resumed;
     resumes.push_back(resumed);  // later checkpoints' ledgers carry it
     const size_t moved = run.TruncateMetrics(static_cast<size_t>(iteration));
     if (moved > 0) {
@@ -356,31 +350,23 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
   }
   // The coordinator's ledger, saved with every checkpoint (see coordinator.hpp).
   const auto make_ledger = [&] {
-    nlohmann::json episodes = nlohmann::json::array();
-    uint64_t next_id = 0;
-    for (const auto& [episode, r] : returns) {
-      episodes.push_back({episode, r, lengths[episode]});
-      next_id = std::max(next_id, episode + 1);
-    }
-    for (const auto f : failed_ids) next_id = std::max(next_id, f + 1);
-    return nlohmann::json{{"format", kLedgerFormat},
-                          {"experiment", experiment.name},
-                          {"seed", experiment.seed},
-                          {"behaviour", experiment.train.behaviour},
-                          {"episodes_planned", episode_count},
-                          {"episodes_done", episodes_done},
-                          {"episodes_committed", returns.size()},
-                          {"next_episode_id", next_id},
-                          {"episodes", episodes},
-                          {"failed", failed_ids},
-                          {"env_steps", env_steps},
-                          {"transitions_published", published_before + published.load()},
-                          {"metrics_rows", iteration},
-                          {"batch_reward", batch_reward},
-                          {"batch_episodes", batch_episodes},
-                          {"train_s", train_s_before + wall.Seconds()},
-                          {"resumed", resumes},
-                          {"wall_time_unix", static_cast<double>(std::time(nullptr))}};
+    coord::RunLedger l;
+    l.experiment = experiment.name;
+    l.seed = experiment.seed;
+    l.behaviour = experiment.train.behaviour;
+    l.episodes_planned = episode_count;
+    l.episodes_done = episodes_done;
+    l.returns = returns;
+    l.lengths = lengths;
+    l.failed = failed_ids;
+    l.env_steps = env_steps;
+    l.transitions_published = published_before + published.load();
+    l.metrics_rows = iteration;
+    l.batch_reward = batch_reward;
+    l.batch_episodes = batch_episodes;
+    l.train_s = train_s_before + wall.Seconds();
+    l.resumed = resumes;
+    return l.ToJson(static_cast<double>(std::time(nullptr)));
   };
   // A learner that leaves the domain ends this session of a learning run (LearnerLost below):
   // its replay buffer and weights are gone, so the run continues from the newest checkpoint. A
