@@ -22,8 +22,8 @@ services:
 learner:
   # Replay updates per received transition. The seed's replay ran beside 15 Hz control, with
   # time for thousands of updates per step; 300 (about 4 us each here) lets the Q function settle
-  # between batches. Against 10 at learning rate 0.01 (README, seeds 1-6) it lowers the
-  # swing-trained lag from 0.178 to 0.116 s, below the static-trained controllers' 0.205 s as in
+  # between batches. Against 10 at learning rate 0.01 (docs/results/head-wfnn.md, seeds 1-6) it
+  # lowers the swing-trained lag from 0.178 to 0.116 s, below the static-trained controllers' 0.205 s as in
   # the seed, and every swing-trained controller's probe is closer to the pendulum model.
   replay_ratio: 300
   min_replay: 200
