@@ -6,12 +6,12 @@
 
 namespace pursuit::cli {
 
-// "tpm, proportional (head); gait-steer (snake); wfnn, ppo (learners, untrained) or a
+// "built-in controller (<each robot's baselines> for the <robot>; <learners> = untrained) or
 // checkpoint path"
 std::string PolicyHelp();
-// "head/static, head/swing, snake/train, snake/eval"
+// "scenario name (<every registered robot's scenarios>)"
 std::string ScenarioHelp();
-// "joint-position, target-position (head/swing)"
+// "<each robot's probes> (on <its probe scenario>)"
 std::string ProbeHelp();
 
 }  // namespace pursuit::cli
