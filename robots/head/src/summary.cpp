@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "pursuit/eval/success.hpp"
+
 namespace pursuit::eval {
 namespace {
 
@@ -35,18 +37,11 @@ ScenarioSummary SummariseHead(const std::vector<std::vector<HeadMetrics>>& per_r
   for (const auto& repeat : per_repeat) {
     int successes = 0;
     for (const HeadMetrics& m : repeat) successes += m.success ? 1 : 0;
-    rates.push_back(repeat.empty() ? 0.0
-                                   : static_cast<double>(successes) /
-                                         static_cast<double>(repeat.size()));
+    rates.push_back(SuccessRate(successes, repeat.size()));
   }
-  if (!rates.empty()) {
-    double sum = 0.0;
-    for (double r : rates) sum += r;
-    s.success_mean = sum / static_cast<double>(rates.size());
-    double ss = 0.0;
-    for (double r : rates) ss += (r - s.success_mean) * (r - s.success_mean);
-    s.success_std = std::sqrt(ss / static_cast<double>(rates.size()));
-  }
+  const SuccessOverRepeats success = SummariseSuccess(rates);
+  s.success_mean = success.mean;
+  s.success_std = success.std_dev;
 
   for (const MetricField& f : kHeadMetricFields) {
     double sum = 0.0;
@@ -67,15 +62,12 @@ ScenarioSummary SummariseHead(const std::vector<std::vector<HeadMetrics>>& per_r
 }
 
 nlohmann::json ToJson(const ScenarioSummary& summary) {
-  const auto number_or_null = [](double v) -> nlohmann::json {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-  };
   nlohmann::json j = nlohmann::json::object();
-  j["success_mean"] = number_or_null(summary.success_mean);
-  j["success_std"] = number_or_null(summary.success_std);
+  j["success_mean"] = NumberOrNull(summary.success_mean);
+  j["success_std"] = NumberOrNull(summary.success_std);
   j["episodes"] = summary.episodes;
   j["repeats"] = summary.repeats;
-  for (const auto& [name, value] : summary.metrics) j[name] = number_or_null(value);
+  for (const auto& [name, value] : summary.metrics) j[name] = NumberOrNull(value);
   return j;
 }
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "pursuit/eval/success.hpp"
+
 namespace pursuit::eval {
 
 SnakeSummary SummariseSnake(const std::vector<std::vector<SnakeEpisodeResult>>& per_repeat) {
@@ -21,18 +23,11 @@ SnakeSummary SummariseSnake(const std::vector<std::vector<SnakeEpisodeResult>>& 
       return_sum += e.total_reward;
     }
     all_episodes += repeat.size();
-    s.success_per_repeat.push_back(
-        repeat.empty() ? 0.0 : static_cast<double>(successes) / static_cast<double>(repeat.size()));
+    s.success_per_repeat.push_back(SuccessRate(successes, repeat.size()));
   }
-  if (!s.success_per_repeat.empty()) {
-    double sum = 0.0;
-    for (double r : s.success_per_repeat) sum += r;
-    const auto n = static_cast<double>(s.success_per_repeat.size());
-    s.success_mean = sum / n;
-    double ss = 0.0;
-    for (double r : s.success_per_repeat) ss += (r - s.success_mean) * (r - s.success_mean);
-    s.success_std = std::sqrt(ss / n);
-  }
+  const SuccessOverRepeats success = SummariseSuccess(s.success_per_repeat);
+  s.success_mean = success.mean;
+  s.success_std = success.std_dev;
   if (all_episodes > 0) {
     s.mean_episode_length = length_sum / static_cast<double>(all_episodes);
     s.mean_return = return_sum / static_cast<double>(all_episodes);
@@ -41,18 +36,15 @@ SnakeSummary SummariseSnake(const std::vector<std::vector<SnakeEpisodeResult>>& 
 }
 
 nlohmann::json ToJson(const SnakeSummary& summary) {
-  const auto number_or_null = [](double v) -> nlohmann::json {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-  };
   nlohmann::json j = nlohmann::json::object();
-  j["success_mean"] = number_or_null(summary.success_mean);
-  j["success_std"] = number_or_null(summary.success_std);
+  j["success_mean"] = NumberOrNull(summary.success_mean);
+  j["success_std"] = NumberOrNull(summary.success_std);
   j["episodes"] = summary.episodes;
   j["repeats"] = summary.repeats;
-  j["mean_episode_length"] = number_or_null(summary.mean_episode_length);
-  j["mean_return"] = number_or_null(summary.mean_return);
+  j["mean_episode_length"] = NumberOrNull(summary.mean_episode_length);
+  j["mean_return"] = NumberOrNull(summary.mean_return);
   nlohmann::json rates = nlohmann::json::array();
-  for (double r : summary.success_per_repeat) rates.push_back(number_or_null(r));
+  for (double r : summary.success_per_repeat) rates.push_back(NumberOrNull(r));
   j["success_per_repeat"] = std::move(rates);
   return j;
 }
