@@ -2,8 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "pursuit/core/errors.hpp"
@@ -68,11 +68,23 @@ DescribedCheckpoint SplitCheckpoint(std::string_view bytes) {
 std::optional<CheckpointDescription> ReadCheckpointDescription(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw core::UsageError("checkpoint " + path + ": cannot open");
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  const std::string data = bytes.str();
-  try {
-    return SplitCheckpoint(data).description;
+  // Only the description is read: the learner's bytes after it (a replay buffer among them) can
+  // be many megabytes, and whoever acts with the checkpoint reads them anyway.
+  std::string head(kMagic.size(), '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  if (!in || head != kMagic) return std::nullopt;
+  std::string length_line;
+  std::getline(in, length_line);
+  size_t length = 0;
+  if (length_line.size() <= 9 &&
+      length_line.find_first_not_of("0123456789") == std::string::npos && !length_line.empty()) {
+    length = std::stoul(length_line);
+  }
+  std::string text(std::min(length, kMaxDescription), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  try {  // SplitCheckpoint checks the length line and the JSON, and says what is wrong
+    return SplitCheckpoint(head + length_line + "\n" + text).description;
   } catch (const std::invalid_argument& e) {
     throw core::UsageError("checkpoint " + path + ": " + e.what());
   }

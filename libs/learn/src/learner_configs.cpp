@@ -82,26 +82,30 @@ void ApplyLearnerSections(const core::ConfigNode& root, LearnerConfigs& configs,
 
 std::string FitLearners(LearnerConfigs& configs, const LearnerSpec& spec,
                         const std::string& behaviour) {
+  if (spec.observation_size < 1 || spec.action_low.empty() ||
+      spec.action_low.size() != spec.action_high.size()) {
+    return FindLearner(behaviour) == nullptr
+               ? ""
+               : behaviour + " needs at least one observation and one bounded action value";
+  }
   const int actions = static_cast<int>(spec.action_low.size());
   const auto fits = [&](const std::vector<double>& v) {
     return v.empty() || v.size() == static_cast<size_t>(spec.observation_size);
   };
   std::string why_not;
-  if (FindLearner(behaviour) != nullptr) why_not = LearnerCannotAct(behaviour, spec);
   // WFNN scales its state per value: only a scaling of the scenario's size fits it.
   if (fits(configs.wfnn.state_scale) && fits(configs.wfnn.state_offset)) {
     configs.wfnn.state_size = spec.observation_size;
     configs.wfnn.action_size = actions;
     configs.wfnn.action_low = spec.action_low;
     configs.wfnn.action_high = spec.action_high;
-    configs.wfnn.control_period_s = spec.control_period_s;
-    if (behaviour == "wfnn") why_not.clear();  // its own scaling fits, whatever the defaults
+    if (spec.control_period_s > 0) configs.wfnn.control_period_s = spec.control_period_s;
   } else if (behaviour == "wfnn") {
     why_not = "learner.wfnn.state_scale and state_offset have " +
               std::to_string(configs.wfnn.state_scale.size()) + " and " +
               std::to_string(configs.wfnn.state_offset.size()) +
               " values, but the scenario observes " + std::to_string(spec.observation_size) +
-              " (one value each, or none for no scaling; the defaults are the head's)";
+              " values (one each, or none for no scaling; the defaults are the head's)";
   }
   configs.ppo.observation_size = spec.observation_size;
   configs.ppo.action_size = actions;

@@ -7,6 +7,7 @@
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/learn/checkpoint_description.hpp"
+#include "pursuit/learn/learner_configs.hpp"
 #include "pursuit/learn/ppo_learner.hpp"
 #include "pursuit/learn/wfnn.hpp"
 
@@ -18,27 +19,8 @@ std::string Plural(int n, const char* noun) {
   return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
 }
 
-int ActionSizeOf(const LearnerSpec& spec) { return static_cast<int>(spec.action_low.size()); }
-
-// The WFNN default configuration for `spec`: its sizes, bounds and rate. The state scaling of
-// the defaults is the head's (5 values); another observation size needs its own scaling.
-WfnnConfig WfnnFor(const LearnerSpec& spec) {
-  WfnnConfig config;
-  config.state_size = spec.observation_size;
-  config.action_size = ActionSizeOf(spec);
-  config.action_low = spec.action_low;
-  config.action_high = spec.action_high;
-  if (spec.control_period_s > 0) config.control_period_s = spec.control_period_s;
-  return config;
-}
-
-PpoConfig PpoFor(const LearnerSpec& spec) {
-  PpoConfig config;
-  config.observation_size = spec.observation_size;
-  config.action_size = ActionSizeOf(spec);
-  config.action_low = spec.action_low;
-  config.action_high = spec.action_high;
-  return config;
+std::string NotALearner(const std::string& name) {
+  return "'" + name + "' is not a learner; known learners: " + core::JoinNames(LearnerNames());
 }
 
 std::unique_ptr<Policy> LoadPpoCheckpoint(const std::string& path, const std::string& data,
@@ -86,29 +68,18 @@ std::vector<std::string> LearnerNames() {
 }
 
 std::string LearnerCannotAct(const std::string& name, const LearnerSpec& spec) {
-  if (FindLearner(name) == nullptr) {
-    return "'" + name + "' is not a learner; known learners: " + core::JoinNames(LearnerNames());
-  }
-  if (spec.observation_size < 1 || spec.action_low.empty() ||
-      spec.action_low.size() != spec.action_high.size()) {
-    return name + " needs at least one observation and one bounded action value";
-  }
-  if (name == "wfnn") {
-    const WfnnConfig config = WfnnFor(spec);
-    if (config.state_scale.size() != static_cast<size_t>(spec.observation_size)) {
-      return "wfnn scales its state with learner.wfnn.state_scale, whose " +
-             std::to_string(config.state_scale.size()) + " values are for the head's state, "
-             "but the scenario observes " + Plural(spec.observation_size, "value");
-    }
-  }
-  return "";
+  if (FindLearner(name) == nullptr) return NotALearner(name);
+  LearnerConfigs defaults;
+  return FitLearners(defaults, spec, name);
 }
 
 std::unique_ptr<Policy> MakeLearner(const std::string& name, const LearnerSpec& spec) {
-  const std::string why = LearnerCannotAct(name, spec);
+  if (FindLearner(name) == nullptr) throw core::UsageError(NotALearner(name));
+  LearnerConfigs configs;  // the defaults, fitted to the spec
+  const std::string why = FitLearners(configs, spec, name);
   if (!why.empty()) throw core::UsageError(why);
-  if (name == "wfnn") return std::make_unique<WfnnLearner>(WfnnFor(spec));
-  return std::make_unique<PpoLearner>(PpoFor(spec));
+  if (name == "wfnn") return std::make_unique<WfnnLearner>(configs.wfnn);
+  return std::make_unique<PpoLearner>(configs.ppo);
 }
 
 std::unique_ptr<Policy> LoadLearnerCheckpoint(const std::string& path, int observation_size,

@@ -26,12 +26,12 @@ std::unique_ptr<learn::Policy> MakePolicy(const std::string& spec, const Scenari
   const auto own = robot.Baselines();
   if (std::find(own.begin(), own.end(), spec) != own.end()) return scenario.MakeBaseline(spec);
   if (learn::FindLearner(spec) != nullptr) {
-    const std::string why = learn::LearnerCannotAct(spec, LearnerSpecOf(scenario));
-    if (!why.empty()) {
+    try {
+      return learn::MakeLearner(spec, LearnerSpecOf(scenario));
+    } catch (const core::UsageError& e) {
       throw core::UsageError("policy " + spec + " cannot act in scenario " + scenario.Name() +
-                             ": " + why);
+                             ": " + e.what());
     }
-    return learn::MakeLearner(spec, LearnerSpecOf(scenario));
   }
   for (const auto& other : registry.All()) {
     const auto theirs = other->Baselines();

@@ -43,7 +43,9 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
                          [this](msg::Experience&& e) { OnExperience(std::move(e)); }),
       status_(participant, ServiceIdentity{id_, "learner", 0}, [this] { return CountersNow(); }) {
   learning_ = options.learning;
-  options_ = options;
+  origin_.experiment = options.experiment_name;
+  origin_.experiment_yaml = options.experiment_yaml;
+  origin_.trained_scenario = options.trained_scenario;
   const auto known = robots::KnownPolicies(robots::Robots());
   const auto& names = options.behaviours.empty() ? known : options.behaviours;
   for (const auto& b : names) {
@@ -262,15 +264,11 @@ std::function<void(uint64_t)> FaultPauseAfterParts() {
   };
 }
 
-// `learner_bytes` preceded by what the checkpoint is and where it was trained.
-std::string Described(const LearnerOptions& options, const std::string& algorithm,
+// `learner_bytes` preceded by what the checkpoint is and where it was trained (`origin`).
+std::string Described(learn::CheckpointDescription d, const std::string& algorithm,
                       int observation_size, const std::vector<double>& action_low,
                       const std::vector<double>& action_high, const std::string& learner_bytes) {
-  learn::CheckpointDescription d;
   d.algorithm = algorithm;
-  d.experiment = options.experiment_name;
-  d.experiment_yaml = options.experiment_yaml;
-  d.trained_scenario = options.trained_scenario;
   d.observation_size = observation_size;
   d.action_low = action_low;
   d.action_high = action_high;
@@ -307,7 +305,7 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
       ppo_->Learner().Serialize(learner_bytes);
       const auto& ppo_config = learning_.ppo;
       const std::string bytes =
-          Described(options_, request.behaviour(), ppo_config.observation_size,
+          Described(origin_, request.behaviour(), ppo_config.observation_size,
                     ppo_config.action_low, ppo_config.action_high, learner_bytes.str());
       auto store = StoreOf(request);
       const std::string sha = core::Sha256Hex(bytes);
@@ -363,7 +361,7 @@ msg::CheckpointReply LearnerService::WriteCheckpoint(const msg::CheckpointReques
       return reply;
     }
     const std::string bytes =
-        Described(options_, request.behaviour(), learning_.wfnn.state_size,
+        Described(origin_, request.behaviour(), learning_.wfnn.state_size,
                   learning_.wfnn.action_low, learning_.wfnn.action_high, wfnn->Serialize());
     auto store = StoreOf(request);
     const uint64_t seq = store.Save(Parts(bytes, request.ledger()), FaultPauseAfterParts());

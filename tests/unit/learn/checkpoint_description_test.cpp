@@ -2,7 +2,10 @@
 // untouched, checkpoints without one still load, and a damaged one is a clear error.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <stdexcept>
+
+#include "pursuit/core/errors.hpp"
 
 #include "pursuit/learn/checkpoint_description.hpp"
 
@@ -50,6 +53,23 @@ TEST(CheckpointDescription, ADamagedDescriptionIsRefused) {
   EXPECT_THROW(SplitCheckpoint(bad_json), std::invalid_argument);
   EXPECT_THROW(SplitCheckpoint("pursuit-checkpoint 1\nten\n{}"), std::invalid_argument);
   EXPECT_THROW(SplitCheckpoint("pursuit-checkpoint 1\n"), std::invalid_argument);
+}
+
+TEST(CheckpointDescription, IsReadFromAFileWithoutItsLearnerBytes) {
+  const std::string dir = ::testing::TempDir();
+  const std::string described = dir + "/pursuit-described.ckpt";
+  std::ofstream(described, std::ios::binary)
+      << DescribeCheckpoint(Example(), std::string(1U << 20U, 'x'));
+  const auto d = ReadCheckpointDescription(described);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->experiment_yaml, Example().experiment_yaml);
+  const std::string bare = dir + "/pursuit-bare.ckpt";
+  std::ofstream(bare, std::ios::binary) << "pursuit-wfnn learner bytes";
+  EXPECT_FALSE(ReadCheckpointDescription(bare).has_value());
+  const std::string cut = dir + "/pursuit-cut.ckpt";
+  std::ofstream(cut, std::ios::binary) << DescribeCheckpoint(Example(), "").substr(0, 40);
+  EXPECT_THROW(ReadCheckpointDescription(cut), core::UsageError);
+  EXPECT_THROW(ReadCheckpointDescription(dir + "/pursuit-missing.ckpt"), core::UsageError);
 }
 
 }  // namespace

@@ -32,11 +32,11 @@ const std::vector<LearnerTraits>& Learners();
 const LearnerTraits* FindLearner(const std::string& name);  // null for a non-learner
 std::vector<std::string> LearnerNames();
 
-// Why learner `name` cannot act in `spec` ("" when it can).
+// Why learner `name`, with its default configuration, cannot act in `spec` ("" when it can).
 std::string LearnerCannotAct(const std::string& name, const LearnerSpec& spec);
 
-// An untrained learner with its default configuration, sized and bounded for `spec`. Throws
-// core::UsageError when it cannot act there (LearnerCannotAct).
+// An untrained learner with its default configuration fitted to `spec` (FitLearners). Throws
+// core::UsageError when it cannot act there (LearnerCannotAct's reason).
 std::unique_ptr<Policy> MakeLearner(const std::string& name, const LearnerSpec& spec);
 
 // A checkpoint file of a learner (WFNN magic "pursuit-wfnn", PPO magic "PURSPPO"), loaded frozen.

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "pursuit/coord/transition_ledger.hpp"
+#include "pursuit/learn/checkpoint_description.hpp"
 #include "pursuit/learn/policy.hpp"
 #include "pursuit/learn/ppo_on_policy.hpp"
 #include "pursuit/learn/wfnn.hpp"
@@ -95,7 +96,8 @@ class LearnerService final : public Service {
   coord::TransitionLedger seen_transitions_;
   std::mutex seen_mutex_;
   LearnerSection learning_;
-  LearnerOptions options_;
+  // Where its checkpoints were trained (experiment and scenario), for their descriptions.
+  learn::CheckpointDescription origin_;
   // The learning behaviour, shared by every env. Replaced only by a restore, which holds mutex_,
   // seen_mutex_, train_mutex_ and wfnn_mutex_; read it through Wfnn() outside those.
   std::shared_ptr<learn::WfnnLearner> wfnn_;
