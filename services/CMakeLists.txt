@@ -50,7 +50,8 @@ target_link_libraries(pursuit_perception_service
   PUBLIC pursuit::services_common pursuit::robot_api pursuit::msg
   PRIVATE pursuit::robots pursuit::core pursuit::warnings)
 
-add_library(pursuit_learner_service STATIC learner/src/learner_service.cpp)
+add_library(pursuit_learner_service STATIC learner/src/learner_service.cpp
+            learner/src/learner_checkpoints.cpp)
 add_library(pursuit::learner_service ALIAS pursuit_learner_service)
 target_include_directories(pursuit_learner_service PUBLIC learner/include)
 target_link_libraries(pursuit_learner_service

@@ -6,7 +6,9 @@
 #include <stdexcept>
 
 #include "pursuit/core/errors.hpp"
+#include "pursuit/learn/checkpoint_codec.hpp"
 #include "pursuit/learn/checkpoint_description.hpp"
+#include "hosted_learners.hpp"
 #include "pursuit/learn/learner_configs.hpp"
 #include "pursuit/learn/ppo_learner.hpp"
 #include "pursuit/learn/wfnn.hpp"
@@ -23,35 +25,49 @@ std::string NotALearner(const std::string& name) {
   return "'" + name + "' is not a learner; known learners: " + core::JoinNames(LearnerNames());
 }
 
-std::unique_ptr<Policy> LoadPpoCheckpoint(const std::string& path, const std::string& data,
-                                          int observation_size, int action_size) {
-  std::istringstream in(data);
-  std::unique_ptr<PpoLearner> learner;
-  try {
-    learner = PpoLearner::Load(in);
-  } catch (const core::UsageError& e) {
-    throw core::UsageError("checkpoint " + path +
-                           " is a ppo checkpoint that cannot be loaded: " + e.what());
-  }
-  if (learner->ObservationSize() != observation_size || learner->ActionSize() != action_size) {
-    throw core::UsageError("checkpoint " + path + ": a ppo checkpoint for " +
-                           Plural(learner->ObservationSize(), "observation") + " and " +
-                           Plural(learner->ActionSize(), "action") + ", but this scenario needs " +
-                           Plural(observation_size, "observation") + " and " +
-                           Plural(action_size, "action"));
-  }
+}  // namespace
+
+namespace {
+
+std::unique_ptr<Policy> LoadPpo(const std::string& bytes) {
+  std::istringstream in(bytes);
+  auto learner = PpoLearner::Load(in);
   learner->SetExploration(false);
   return learner;
 }
 
+std::unique_ptr<Policy> LoadWfnn(const std::string& bytes) {
+  auto learner = WfnnLearner::Deserialize(bytes);
+  learner->SetExploration(false);
+  return learner;
+}
+
+std::vector<LearnerTraits>& MutableLearners() {
+  static std::vector<LearnerTraits> learners{
+      {"ppo", /*on_policy=*/true, /*replays=*/false,
+       [](const LearnerConfigs& c) { return MakePpoHostedLearner(c); },
+       [](const LearnerConfigs& c) { return std::make_unique<PpoLearner>(c.ppo); },
+       std::string(kPpoMagic), LoadPpo},
+      {"wfnn", /*on_policy=*/false, /*replays=*/true,
+       [](const LearnerConfigs& c) { return MakeWfnnHostedLearner(c); },
+       [](const LearnerConfigs& c) { return std::make_unique<WfnnLearner>(c.wfnn); },
+       std::string(kWfnnMagic), LoadWfnn},
+  };
+  return learners;
+}
 }  // namespace
 
-const std::vector<LearnerTraits>& Learners() {
-  static const std::vector<LearnerTraits> kLearners{
-      {"ppo", /*on_policy=*/true, /*replays=*/false},
-      {"wfnn", /*on_policy=*/false, /*replays=*/true},
-  };
-  return kLearners;
+const std::vector<LearnerTraits>& Learners() { return MutableLearners(); }
+
+void RegisterLearner(LearnerTraits traits) {
+  auto& learners = MutableLearners();
+  for (auto& l : learners) {
+    if (l.name == traits.name) {
+      l = std::move(traits);
+      return;
+    }
+  }
+  learners.push_back(std::move(traits));
 }
 
 const LearnerTraits* FindLearner(const std::string& name) {
@@ -78,8 +94,7 @@ std::unique_ptr<Policy> MakeLearner(const std::string& name, const LearnerSpec& 
   LearnerConfigs configs;  // the defaults, fitted to the spec
   const std::string why = FitLearners(configs, spec, name);
   if (!why.empty()) throw core::UsageError(why);
-  if (name == "wfnn") return std::make_unique<WfnnLearner>(configs.wfnn);
-  return std::make_unique<PpoLearner>(configs.ppo);
+  return FindLearner(name)->make(configs);
 }
 
 std::unique_ptr<Policy> LoadLearnerCheckpoint(const std::string& path, int observation_size,
@@ -94,25 +109,34 @@ std::unique_ptr<Policy> LoadLearnerCheckpoint(const std::string& path, int obser
   std::string data;
   try {
     data = std::string(SplitCheckpoint(whole).learner_bytes);
-  } catch (const std::invalid_argument& e) {
-    throw core::UsageError("checkpoint " + path + ": " + e.what());
+  } catch (const CheckpointFormatError& e) {
+    throw CheckpointFormatError("checkpoint " + path + ": " + e.what());
   }
-  if (data.rfind("PURSPPO", 0) == 0) {
-    return LoadPpoCheckpoint(path, data, observation_size, action_size);
+  const LearnerTraits* learner = nullptr;
+  for (const auto& l : Learners()) {
+    if (!l.magic.empty() && l.load && data.rfind(l.magic, 0) == 0) learner = &l;
   }
-  if (data.rfind(std::string(kWfnnMagic), 0) != 0) {
-    throw core::UsageError("checkpoint " + path +
-                           ": not a Pursuit checkpoint (neither a wfnn nor a ppo learner's); "
-                           "give a checkpoint file of a run or a built-in controller");
+  if (learner == nullptr) {
+    throw CheckpointFormatError("checkpoint " + path +
+                                ": not a Pursuit checkpoint (of none of the learners " +
+                                core::JoinNames(LearnerNames()) +
+                                "); give a checkpoint file of a run or a built-in controller");
   }
+  std::unique_ptr<Policy> policy;
   try {
-    auto learner = WfnnLearner::Deserialize(data);
-    learner->CheckCompatible(observation_size, action_size);
-    learner->SetExploration(false);
-    return learner;
-  } catch (const std::invalid_argument& e) {
-    throw core::UsageError("checkpoint " + path + ": " + e.what());
+    policy = learner->load(data);
+  } catch (const CheckpointFormatError& e) {
+    throw CheckpointFormatError("checkpoint " + path + " is a " + learner->name +
+                                " checkpoint that cannot be loaded: " + e.what());
   }
+  if (policy->ObservationSize() != observation_size || policy->ActionSize() != action_size) {
+    throw CheckpointFormatError("checkpoint " + path + ": a " + learner->name +
+                                " checkpoint for " + Plural(policy->ObservationSize(), "observation") +
+                                " and " + Plural(policy->ActionSize(), "action") +
+                                ", but this scenario needs " + Plural(observation_size, "observation") +
+                                " and " + Plural(action_size, "action"));
+  }
+  return policy;
 }
 
 }  // namespace pursuit::learn

@@ -19,6 +19,10 @@ struct LearnerConfigs {
   // total_timesteps is ppo_iterations * timesteps_per_batch (the linear schedule's horizon).
   PpoConfig ppo;
   int ppo_iterations = 550;  // seed 002 §5.3; `--set ppo.iterations=N` shortens a run
+  // How a hosted WFNN learner trains beside acting.
+  double replay_ratio = 10;  // replay updates owed per transition received (seed 001: "replayed
+                             // repeatedly"); the learner trains until it has paid them
+  int min_replay = 200;      // no training before the buffer holds this many transitions
 };
 
 // Keys the learners own at the top level of an experiment, and under its `learner` mapping.

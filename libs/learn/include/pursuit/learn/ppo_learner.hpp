@@ -24,11 +24,13 @@
 // Not thread-safe: acting and learning reuse preallocated buffers.
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pursuit/learn/adam.hpp"
@@ -39,6 +41,9 @@
 #include "pursuit/learn/running_mean_std.hpp"
 
 namespace pursuit::learn {
+
+// How a PPO checkpoint begins (followed by a NUL byte).
+inline constexpr std::string_view kPpoMagic = "PURSPPO";
 
 struct PpoActResult {
   Matrix raw_actions;         // n x action_size: the Gaussian samples (or means)
@@ -78,6 +83,9 @@ class PpoLearner final : public Policy {
   Matrix Act(const Matrix& observations) override;
   // 1 for the initial weights, +1 per Update().
   unsigned Version() const override { return version_; }
+  // Raises the version to at least `floor` (never lowers it): a learner restored after its
+  // predecessor died continues above the versions that one handed out.
+  void RaiseVersionTo(unsigned floor) { version_ = std::max(version_, floor); }
 
   void SetExploration(bool explore) { explore_ = explore; }
   bool Exploration() const { return explore_; }
@@ -107,10 +115,10 @@ class PpoLearner final : public Policy {
   // hidden_sizes must equal this learner's (the message lists each that differs); the other
   // stored settings are ignored, so the learner keeps its own hyperparameters and bounds (a run
   // may resume with another schedule). Also reads format version 1 (no stored configuration).
-  // Throws core::UsageError naming what is wrong and leaves the learner unchanged.
+  // Throws CheckpointFormatError naming what is wrong and leaves the learner unchanged.
   void Deserialize(std::istream& in);
   // A learner rebuilt from a checkpoint's stored configuration and state (exploration on, as a
-  // freshly constructed one). Throws core::UsageError for anything malformed: bad magic,
+  // freshly constructed one). Throws CheckpointFormatError for anything malformed: bad magic,
   // unsupported format version (including 1, which stores no configuration: Deserialize it into
   // a learner built with its configuration), an invalid or implausible configuration, a truncated
   // or corrupt stream.

@@ -24,16 +24,12 @@
 #include <tuple>
 #include <vector>
 
+#include "pursuit/learn/hosted_learner.hpp"
 #include "pursuit/learn/ppo_learner.hpp"
 
 namespace pursuit::learn {
 
-struct PpoStepKey {
-  uint64_t episode_id = 0;
-  uint32_t attempt = 0;
-  uint32_t step = 0;
-  auto operator<=>(const PpoStepKey&) const = default;
-};
+using PpoStepKey = StepKey;
 
 struct PpoHostCounters {
   int64_t iterations = 0;

@@ -49,11 +49,7 @@ struct ServicesSection {
 // How a learner service trains its learning behaviours (WFNN, PPO) on pooled experience: each
 // learner's configuration (learn::LearnerConfigs, fitted to the training scenario), and the
 // replay schedule of the replaying ones.
-struct LearnerSection : learn::LearnerConfigs {
-  double replay_ratio = 10;  // replay updates owed per transition received (seed 001: "replayed
-                             // repeatedly"); the learner trains until it has paid them
-  int min_replay = 200;      // no training before the buffer holds this many transitions
-};
+struct LearnerSection : learn::LearnerConfigs {};
 
 struct Experiment {
   std::string name;

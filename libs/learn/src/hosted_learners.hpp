@@ -1,0 +1,19 @@
+#pragma once
+// Private to libs/learn: the hosted forms of the built-in learners (registered in learners.cpp).
+
+#include <memory>
+
+#include "pursuit/learn/hosted_learner.hpp"
+#include "pursuit/learn/learner_configs.hpp"
+
+namespace pursuit::learn {
+
+// WFNN (seed 001): every received transition of the right sizes goes into its replay buffer and
+// adds replay_ratio updates to a debt that its thread pays (training "when convenient", Fig. 4).
+std::unique_ptr<HostedLearner> MakeWfnnHostedLearner(const LearnerConfigs& configs);
+
+// PPO (seed 002), on-policy through a PpoOnPolicyHost; a snapshot after every update serves the
+// checkpoints taken at batch boundaries.
+std::unique_ptr<HostedLearner> MakePpoHostedLearner(const LearnerConfigs& configs);
+
+}  // namespace pursuit::learn

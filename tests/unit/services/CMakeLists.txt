@@ -1,0 +1,4 @@
+# The learner service hosting a learner registered from the test tree, in this process.
+pursuit_add_gtest(pursuit_learner_host_tests LABEL unit TIMEOUT 120
+  SOURCES fake_learner_host_test.cpp
+  LIBS pursuit::services)
