@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "ppo_binary_io.hpp"
+#include "pursuit/learn/checkpoint_codec.hpp"
 
 namespace pursuit::learn {
 
@@ -41,20 +41,20 @@ void AdamT<Scalar>::Step(Eigen::Ref<Vector> params, const Eigen::Ref<const Vecto
 
 template <typename Scalar>
 void AdamT<Scalar>::Serialize(std::ostream& out) const {
-  ppo_io::WriteTag(out, "ADAM");
-  ppo_io::WritePod<int64_t>(out, t_);
-  ppo_io::WriteVector<Scalar>(out, m_);
-  ppo_io::WriteVector<Scalar>(out, v_);
+  codec::WriteTag(out, "ADAM");
+  codec::WritePod<int64_t>(out, t_);
+  codec::WriteVector<Scalar>(out, m_);
+  codec::WriteVector<Scalar>(out, v_);
 }
 
 template <typename Scalar>
 void AdamT<Scalar>::Deserialize(std::istream& in) {
-  ppo_io::ExpectTag(in, "ADAM", "Adam optimiser state");
-  const auto t = ppo_io::ReadPod<int64_t>(in, "Adam step count");
-  if (t < 0) throw core::UsageError("PPO checkpoint: negative Adam step count");
+  codec::ExpectTag(in, "ADAM", "Adam optimiser state");
+  const auto t = codec::ReadPod<int64_t>(in, "Adam step count");
+  if (t < 0) throw CheckpointFormatError("PPO checkpoint: negative Adam step count");
   Vector m, v;
-  ppo_io::ReadVector<Scalar>(in, m, m_.size(), "Adam first moment");
-  ppo_io::ReadVector<Scalar>(in, v, v_.size(), "Adam second moment");
+  codec::ReadVector<Scalar>(in, m, m_.size(), "Adam first moment");
+  codec::ReadVector<Scalar>(in, v, v_.size(), "Adam second moment");
   t_ = t;
   m_ = std::move(m);
   v_ = std::move(v);

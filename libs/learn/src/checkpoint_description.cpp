@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "pursuit/core/errors.hpp"
+#include "pursuit/learn/checkpoint_codec.hpp"
 
 namespace pursuit::learn {
 
@@ -35,17 +36,17 @@ DescribedCheckpoint SplitCheckpoint(std::string_view bytes) {
   const size_t digits_at = kMagic.size();
   const size_t newline = bytes.find('\n', digits_at);
   if (newline == std::string_view::npos || newline == digits_at || newline - digits_at > 9) {
-    throw std::invalid_argument("checkpoint description: its length is missing");
+    throw CheckpointFormatError("checkpoint description: its length is missing");
   }
   size_t length = 0;
   for (size_t i = digits_at; i < newline; ++i) {
     if (bytes[i] < '0' || bytes[i] > '9') {
-      throw std::invalid_argument("checkpoint description: its length is not a number");
+      throw CheckpointFormatError("checkpoint description: its length is not a number");
     }
     length = length * 10 + static_cast<size_t>(bytes[i] - '0');
   }
   if (length > kMaxDescription || bytes.size() - newline - 1 < length) {
-    throw std::invalid_argument("checkpoint description: cut short (" + std::to_string(length) +
+    throw CheckpointFormatError("checkpoint description: cut short (" + std::to_string(length) +
                                 " bytes announced)");
   }
   const std::string_view text = bytes.substr(newline + 1, length);
@@ -60,7 +61,7 @@ DescribedCheckpoint SplitCheckpoint(std::string_view bytes) {
     d.action_low = j.value("action_low", std::vector<double>{});
     d.action_high = j.value("action_high", std::vector<double>{});
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(std::string("checkpoint description: ") + e.what());
+    throw CheckpointFormatError(std::string("checkpoint description: ") + e.what());
   }
   return {d, bytes.substr(newline + 1 + length)};
 }
@@ -85,8 +86,8 @@ std::optional<CheckpointDescription> ReadCheckpointDescription(const std::string
   text.resize(static_cast<size_t>(in.gcount()));
   try {  // SplitCheckpoint checks the length line and the JSON, and says what is wrong
     return SplitCheckpoint(head + length_line + "\n" + text).description;
-  } catch (const std::invalid_argument& e) {
-    throw core::UsageError("checkpoint " + path + ": " + e.what());
+  } catch (const CheckpointFormatError& e) {
+    throw CheckpointFormatError("checkpoint " + path + ": " + e.what());
   }
 }
 

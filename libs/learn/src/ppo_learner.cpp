@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "ppo_binary_io.hpp"
+#include "pursuit/learn/checkpoint_codec.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/seeding.hpp"
 
@@ -287,11 +287,11 @@ uint32_t ReadHeader(std::istream& in) {
   char magic[sizeof(kMagic)] = {};
   in.read(magic, sizeof(magic));
   if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) {
-    throw core::UsageError("PPO checkpoint: bad magic, this is not a PPO learner checkpoint");
+    throw CheckpointFormatError("PPO checkpoint: bad magic, this is not a PPO learner checkpoint");
   }
-  const auto format = ppo_io::ReadPod<uint32_t>(in, "format version");
+  const auto format = codec::ReadPod<uint32_t>(in, "format version");
   if (format != kFormatVersion && format != kConfiglessFormatVersion) {
-    throw core::UsageError("PPO checkpoint: format version " + std::to_string(format) +
+    throw CheckpointFormatError("PPO checkpoint: format version " + std::to_string(format) +
                            ", this build reads version " + std::to_string(kFormatVersion) +
                            " (and version 1 into an existing learner)");
   }
@@ -299,84 +299,84 @@ uint32_t ReadHeader(std::istream& in) {
 }
 
 void WriteConfig(std::ostream& out, const PpoConfig& c) {
-  ppo_io::WriteTag(out, "CONF");
-  ppo_io::WritePod<int32_t>(out, c.observation_size);
-  ppo_io::WritePod<int32_t>(out, c.action_size);
-  ppo_io::WritePod<int32_t>(out, static_cast<int32_t>(c.hidden_sizes.size()));
-  for (int h : c.hidden_sizes) ppo_io::WritePod<int32_t>(out, h);
+  codec::WriteTag(out, "CONF");
+  codec::WritePod<int32_t>(out, c.observation_size);
+  codec::WritePod<int32_t>(out, c.action_size);
+  codec::WritePod<int32_t>(out, static_cast<int32_t>(c.hidden_sizes.size()));
+  for (int h : c.hidden_sizes) codec::WritePod<int32_t>(out, h);
   auto bounds = [](const std::vector<double>& v) {
     return Eigen::VectorXd(
         Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
   };
-  ppo_io::WriteVector<double>(out, bounds(c.action_low));
-  ppo_io::WriteVector<double>(out, bounds(c.action_high));
-  ppo_io::WritePod<int32_t>(out, c.timesteps_per_batch);
-  ppo_io::WritePod<double>(out, c.clip_param);
-  ppo_io::WritePod<double>(out, c.entropy_coeff);
-  ppo_io::WritePod<int32_t>(out, c.optim_epochs);
-  ppo_io::WritePod<double>(out, c.optim_stepsize);
-  ppo_io::WritePod<int32_t>(out, c.optim_batch_size);
-  ppo_io::WritePod<double>(out, c.gamma);
-  ppo_io::WritePod<double>(out, c.lambda);
-  ppo_io::WritePod<int32_t>(out, static_cast<int32_t>(c.schedule));
-  ppo_io::WritePod<int64_t>(out, c.total_timesteps);
-  ppo_io::WritePod<uint64_t>(out, c.seed);
-  ppo_io::WritePod<double>(out, c.adam.beta1);
-  ppo_io::WritePod<double>(out, c.adam.beta2);
-  ppo_io::WritePod<double>(out, c.adam.epsilon);
-  ppo_io::WritePod<double>(out, c.normalizer.epsilon);
-  ppo_io::WritePod<double>(out, c.normalizer.min_variance);
-  ppo_io::WritePod<double>(out, c.normalizer.clip);
+  codec::WriteVector<double>(out, bounds(c.action_low));
+  codec::WriteVector<double>(out, bounds(c.action_high));
+  codec::WritePod<int32_t>(out, c.timesteps_per_batch);
+  codec::WritePod<double>(out, c.clip_param);
+  codec::WritePod<double>(out, c.entropy_coeff);
+  codec::WritePod<int32_t>(out, c.optim_epochs);
+  codec::WritePod<double>(out, c.optim_stepsize);
+  codec::WritePod<int32_t>(out, c.optim_batch_size);
+  codec::WritePod<double>(out, c.gamma);
+  codec::WritePod<double>(out, c.lambda);
+  codec::WritePod<int32_t>(out, static_cast<int32_t>(c.schedule));
+  codec::WritePod<int64_t>(out, c.total_timesteps);
+  codec::WritePod<uint64_t>(out, c.seed);
+  codec::WritePod<double>(out, c.adam.beta1);
+  codec::WritePod<double>(out, c.adam.beta2);
+  codec::WritePod<double>(out, c.adam.epsilon);
+  codec::WritePod<double>(out, c.normalizer.epsilon);
+  codec::WritePod<double>(out, c.normalizer.min_variance);
+  codec::WritePod<double>(out, c.normalizer.clip);
 }
 
 // The stored configuration, validated (ValidatePpoConfig) and with networks of a plausible size.
 PpoConfig ReadConfig(std::istream& in) {
-  ppo_io::ExpectTag(in, "CONF", "configuration");
+  codec::ExpectTag(in, "CONF", "configuration");
   PpoConfig c;
-  c.observation_size = ppo_io::ReadPod<int32_t>(in, "observation_size");
-  c.action_size = ppo_io::ReadPod<int32_t>(in, "action_size");
-  const auto layers = ppo_io::ReadPod<int32_t>(in, "hidden layer count");
+  c.observation_size = codec::ReadPod<int32_t>(in, "observation_size");
+  c.action_size = codec::ReadPod<int32_t>(in, "action_size");
+  const auto layers = codec::ReadPod<int32_t>(in, "hidden layer count");
   if (layers < 0 || layers > kMaxHiddenLayers) {
-    throw core::UsageError("PPO checkpoint: implausible hidden layer count " +
+    throw CheckpointFormatError("PPO checkpoint: implausible hidden layer count " +
                            std::to_string(layers));
   }
   c.hidden_sizes.clear();
   for (int32_t i = 0; i < layers; ++i) {
-    c.hidden_sizes.push_back(ppo_io::ReadPod<int32_t>(in, "hidden_sizes"));
+    c.hidden_sizes.push_back(codec::ReadPod<int32_t>(in, "hidden_sizes"));
   }
   if (c.action_size < 0 || c.action_size > (1 << 20)) {
-    throw core::UsageError("PPO checkpoint: implausible action_size " +
+    throw CheckpointFormatError("PPO checkpoint: implausible action_size " +
                            std::to_string(c.action_size));
   }
   Eigen::VectorXd low, high;
-  ppo_io::ReadVector<double>(in, low, c.action_size, "action_low");
-  ppo_io::ReadVector<double>(in, high, c.action_size, "action_high");
+  codec::ReadVector<double>(in, low, c.action_size, "action_low");
+  codec::ReadVector<double>(in, high, c.action_size, "action_high");
   c.action_low.assign(low.data(), low.data() + low.size());
   c.action_high.assign(high.data(), high.data() + high.size());
-  c.timesteps_per_batch = ppo_io::ReadPod<int32_t>(in, "timesteps_per_batch");
-  c.clip_param = ppo_io::ReadPod<double>(in, "clip_param");
-  c.entropy_coeff = ppo_io::ReadPod<double>(in, "entropy_coeff");
-  c.optim_epochs = ppo_io::ReadPod<int32_t>(in, "optim_epochs");
-  c.optim_stepsize = ppo_io::ReadPod<double>(in, "optim_stepsize");
-  c.optim_batch_size = ppo_io::ReadPod<int32_t>(in, "optim_batch_size");
-  c.gamma = ppo_io::ReadPod<double>(in, "gamma");
-  c.lambda = ppo_io::ReadPod<double>(in, "lambda");
-  c.schedule = static_cast<PpoSchedule>(ppo_io::ReadPod<int32_t>(in, "schedule"));
-  c.total_timesteps = ppo_io::ReadPod<int64_t>(in, "total_timesteps");
-  c.seed = ppo_io::ReadPod<uint64_t>(in, "seed");
-  c.adam.beta1 = ppo_io::ReadPod<double>(in, "adam.beta1");
-  c.adam.beta2 = ppo_io::ReadPod<double>(in, "adam.beta2");
-  c.adam.epsilon = ppo_io::ReadPod<double>(in, "adam.epsilon");
-  c.normalizer.epsilon = ppo_io::ReadPod<double>(in, "normalizer.epsilon");
-  c.normalizer.min_variance = ppo_io::ReadPod<double>(in, "normalizer.min_variance");
-  c.normalizer.clip = ppo_io::ReadPod<double>(in, "normalizer.clip");
+  c.timesteps_per_batch = codec::ReadPod<int32_t>(in, "timesteps_per_batch");
+  c.clip_param = codec::ReadPod<double>(in, "clip_param");
+  c.entropy_coeff = codec::ReadPod<double>(in, "entropy_coeff");
+  c.optim_epochs = codec::ReadPod<int32_t>(in, "optim_epochs");
+  c.optim_stepsize = codec::ReadPod<double>(in, "optim_stepsize");
+  c.optim_batch_size = codec::ReadPod<int32_t>(in, "optim_batch_size");
+  c.gamma = codec::ReadPod<double>(in, "gamma");
+  c.lambda = codec::ReadPod<double>(in, "lambda");
+  c.schedule = static_cast<PpoSchedule>(codec::ReadPod<int32_t>(in, "schedule"));
+  c.total_timesteps = codec::ReadPod<int64_t>(in, "total_timesteps");
+  c.seed = codec::ReadPod<uint64_t>(in, "seed");
+  c.adam.beta1 = codec::ReadPod<double>(in, "adam.beta1");
+  c.adam.beta2 = codec::ReadPod<double>(in, "adam.beta2");
+  c.adam.epsilon = codec::ReadPod<double>(in, "adam.epsilon");
+  c.normalizer.epsilon = codec::ReadPod<double>(in, "normalizer.epsilon");
+  c.normalizer.min_variance = codec::ReadPod<double>(in, "normalizer.min_variance");
+  c.normalizer.clip = codec::ReadPod<double>(in, "normalizer.clip");
 
   const auto problems = ValidatePpoConfig(c);
   if (!problems.empty()) {
     std::string message = "PPO checkpoint: invalid stored configuration:";
     for (const auto& p : problems) message += " " + p + ";";
     message.pop_back();
-    throw core::UsageError(message);
+    throw CheckpointFormatError(message);
   }
   // Policy and value networks: every layer's weights and biases, twice, plus the log-stds.
   double parameters = c.action_size;
@@ -387,7 +387,7 @@ PpoConfig ReadConfig(std::istream& in) {
   }
   parameters += static_cast<double>(in_size) * c.action_size + c.action_size + in_size + 1.0;
   if (parameters > kMaxParameters) {
-    throw core::UsageError("PPO checkpoint: implausible network size (" +
+    throw CheckpointFormatError("PPO checkpoint: implausible network size (" +
                            std::to_string(c.observation_size) + " observations, hidden " +
                            Join(c.hidden_sizes) + ", " + std::to_string(c.action_size) +
                            " actions): corrupt file?");
@@ -414,19 +414,19 @@ std::string SizeDifferences(const PpoConfig& stored, const PpoConfig& mine) {
 
 void PpoLearner::Serialize(std::ostream& out) const {
   out.write(kMagic, sizeof(kMagic));
-  ppo_io::WritePod<uint32_t>(out, kFormatVersion);
+  codec::WritePod<uint32_t>(out, kFormatVersion);
   WriteConfig(out, config_);
   nets_.Serialize(out);
   adam_.Serialize(out);
   normalizer_.Serialize(out);
   std::ostringstream rng_text;
   rng_text << rng_ << ' ' << normal_;
-  ppo_io::WriteTag(out, "CNTR");
-  ppo_io::WriteString(out, rng_text.str());
-  ppo_io::WritePod<int64_t>(out, timesteps_so_far_);
-  ppo_io::WritePod<int64_t>(out, iterations_);
-  ppo_io::WritePod<uint32_t>(out, version_);
-  ppo_io::WriteTag(out, "END.");
+  codec::WriteTag(out, "CNTR");
+  codec::WriteString(out, rng_text.str());
+  codec::WritePod<int64_t>(out, timesteps_so_far_);
+  codec::WritePod<int64_t>(out, iterations_);
+  codec::WritePod<uint32_t>(out, version_);
+  codec::WriteTag(out, "END.");
   if (!out) throw std::runtime_error("PPO checkpoint: write failed");
 }
 
@@ -435,7 +435,7 @@ void PpoLearner::Deserialize(std::istream& in) {
     const PpoConfig stored = ReadConfig(in);
     const std::string differences = SizeDifferences(stored, config_);
     if (!differences.empty()) {
-      throw core::UsageError("PPO checkpoint: stored configuration differs from this learner's: " +
+      throw CheckpointFormatError("PPO checkpoint: stored configuration differs from this learner's: " +
                              differences);
     }
   }
@@ -444,8 +444,7 @@ void PpoLearner::Deserialize(std::istream& in) {
 
 std::unique_ptr<PpoLearner> PpoLearner::Load(std::istream& in) {
   if (ReadHeader(in) != kFormatVersion) {
-    throw core::UsageError(
-        "PPO checkpoint: format version " + std::to_string(kConfiglessFormatVersion) +
+    throw CheckpointFormatError("PPO checkpoint: format version " + std::to_string(kConfiglessFormatVersion) +
         " stores no configuration; Deserialize it into a learner built with its configuration");
   }
   auto learner = std::make_unique<PpoLearner>(ReadConfig(in));
@@ -461,16 +460,16 @@ void PpoLearner::ReadState(std::istream& in) {
   nets.Deserialize(in);
   adam.Deserialize(in);
   normalizer.Deserialize(in);
-  ppo_io::ExpectTag(in, "CNTR", "counters");
-  std::istringstream rng_text(ppo_io::ReadString(in, "random generator state"));
+  codec::ExpectTag(in, "CNTR", "counters");
+  std::istringstream rng_text(codec::ReadString(in, "random generator state"));
   std::mt19937_64 rng;
   std::normal_distribution<double> normal;
   rng_text >> rng >> normal;
-  if (!rng_text) throw core::UsageError("PPO checkpoint: unreadable random generator state");
-  const auto timesteps = ppo_io::ReadPod<int64_t>(in, "timesteps so far");
-  const auto iterations = ppo_io::ReadPod<int64_t>(in, "iterations");
-  const auto version = ppo_io::ReadPod<uint32_t>(in, "version");
-  ppo_io::ExpectTag(in, "END.", "end of checkpoint");
+  if (!rng_text) throw CheckpointFormatError("PPO checkpoint: unreadable random generator state");
+  const auto timesteps = codec::ReadPod<int64_t>(in, "timesteps so far");
+  const auto iterations = codec::ReadPod<int64_t>(in, "iterations");
+  const auto version = codec::ReadPod<uint32_t>(in, "version");
+  codec::ExpectTag(in, "END.", "end of checkpoint");
   nets_ = std::move(nets);
   adam_ = std::move(adam);
   normalizer_ = std::move(normalizer);

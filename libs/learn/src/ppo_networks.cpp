@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "ppo_binary_io.hpp"
+#include "pursuit/learn/checkpoint_codec.hpp"
 
 namespace pursuit::learn {
 
@@ -286,27 +286,27 @@ double PpoNetworksT<Scalar>::ValueLoss(const Eigen::Ref<const MatrixC>& x,
 
 template <typename Scalar>
 void PpoNetworksT<Scalar>::Serialize(std::ostream& out) const {
-  ppo_io::WriteTag(out, "PNET");
-  ppo_io::WritePod<int32_t>(out, shape_.observation_size);
-  ppo_io::WritePod<int32_t>(out, shape_.action_size);
-  ppo_io::WritePod<int32_t>(out, static_cast<int32_t>(shape_.hidden_sizes.size()));
-  for (int h : shape_.hidden_sizes) ppo_io::WritePod<int32_t>(out, h);
-  ppo_io::WriteVector<Scalar>(out, params_);
+  codec::WriteTag(out, "PNET");
+  codec::WritePod<int32_t>(out, shape_.observation_size);
+  codec::WritePod<int32_t>(out, shape_.action_size);
+  codec::WritePod<int32_t>(out, static_cast<int32_t>(shape_.hidden_sizes.size()));
+  for (int h : shape_.hidden_sizes) codec::WritePod<int32_t>(out, h);
+  codec::WriteVector<Scalar>(out, params_);
 }
 
 template <typename Scalar>
 void PpoNetworksT<Scalar>::Deserialize(std::istream& in) {
-  ppo_io::ExpectTag(in, "PNET", "network weights");
-  const auto obs = ppo_io::ReadPod<int32_t>(in, "observation size");
-  const auto act = ppo_io::ReadPod<int32_t>(in, "action size");
-  const auto layers = ppo_io::ReadPod<int32_t>(in, "hidden layer count");
+  codec::ExpectTag(in, "PNET", "network weights");
+  const auto obs = codec::ReadPod<int32_t>(in, "observation size");
+  const auto act = codec::ReadPod<int32_t>(in, "action size");
+  const auto layers = codec::ReadPod<int32_t>(in, "hidden layer count");
   if (layers < 0 || layers > 64) {
-    throw core::UsageError("PPO checkpoint: implausible hidden layer count " +
+    throw CheckpointFormatError("PPO checkpoint: implausible hidden layer count " +
                            std::to_string(layers));
   }
   std::vector<int> hidden;
   for (int32_t i = 0; i < layers; ++i)
-    hidden.push_back(ppo_io::ReadPod<int32_t>(in, "hidden size"));
+    hidden.push_back(codec::ReadPod<int32_t>(in, "hidden size"));
   if (obs != shape_.observation_size || act != shape_.action_size ||
       hidden != shape_.hidden_sizes) {
     auto describe = [](int o, int a, const std::vector<int>& h) {
@@ -314,12 +314,11 @@ void PpoNetworksT<Scalar>::Deserialize(std::istream& in) {
       for (size_t i = 0; i < h.size(); ++i) s += (i ? "," : "") + std::to_string(h[i]);
       return s + "]";
     };
-    throw core::UsageError(
-        "PPO checkpoint: networks have " + describe(obs, act, hidden) + " but this learner has " +
+    throw CheckpointFormatError("PPO checkpoint: networks have " + describe(obs, act, hidden) + " but this learner has " +
         describe(shape_.observation_size, shape_.action_size, shape_.hidden_sizes));
   }
   Vector params;
-  ppo_io::ReadVector<Scalar>(in, params, params_.size(), "network parameters");
+  codec::ReadVector<Scalar>(in, params, params_.size(), "network parameters");
   params_ = std::move(params);
 }
 

@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "ppo_binary_io.hpp"
+#include "pursuit/learn/checkpoint_codec.hpp"
 
 namespace pursuit::learn {
 
@@ -46,19 +46,19 @@ void RunningMeanStd::Refresh() {
 }
 
 void RunningMeanStd::Serialize(std::ostream& out) const {
-  ppo_io::WriteTag(out, "RMSD");
-  ppo_io::WritePod<double>(out, count_);
-  ppo_io::WriteVector<double>(out, sum_);
-  ppo_io::WriteVector<double>(out, sumsq_);
+  codec::WriteTag(out, "RMSD");
+  codec::WritePod<double>(out, count_);
+  codec::WriteVector<double>(out, sum_);
+  codec::WriteVector<double>(out, sumsq_);
 }
 
 void RunningMeanStd::Deserialize(std::istream& in) {
-  ppo_io::ExpectTag(in, "RMSD", "observation normaliser");
-  const auto count = ppo_io::ReadPod<double>(in, "normaliser count");
-  if (!(count > 0.0)) throw core::UsageError("PPO checkpoint: normaliser count is not positive");
+  codec::ExpectTag(in, "RMSD", "observation normaliser");
+  const auto count = codec::ReadPod<double>(in, "normaliser count");
+  if (!(count > 0.0)) throw CheckpointFormatError("PPO checkpoint: normaliser count is not positive");
   Eigen::VectorXd sum, sumsq;
-  ppo_io::ReadVector<double>(in, sum, Size(), "normaliser sum");
-  ppo_io::ReadVector<double>(in, sumsq, Size(), "normaliser sum of squares");
+  codec::ReadVector<double>(in, sum, Size(), "normaliser sum");
+  codec::ReadVector<double>(in, sumsq, Size(), "normaliser sum of squares");
   count_ = count;
   sum_ = std::move(sum);
   sumsq_ = std::move(sumsq);

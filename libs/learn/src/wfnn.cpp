@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "pursuit/learn/checkpoint_codec.hpp"
 #include <utility>
 
 #include "pursuit/core/errors.hpp"
@@ -212,7 +214,7 @@ ReplayBuffer WfnnLearner::ReplayContents() const {
 
 void WfnnLearner::CheckCompatible(int observation_size, int action_size) const {
   if (observation_size != config_.state_size || action_size != config_.action_size) {
-    throw std::invalid_argument(
+    throw CheckpointFormatError(
         "wfnn policy expects observation size " + std::to_string(config_.state_size) +
         " and action size " + std::to_string(config_.action_size) + ", found observation size " +
         std::to_string(observation_size) + " and action size " + std::to_string(action_size));

@@ -9,14 +9,14 @@
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/learn/wfnn.hpp"
-#include "wfnn_byte_codec.hpp"
+#include "pursuit/learn/checkpoint_codec.hpp"
 
 namespace pursuit::learn {
 
 namespace {
 
-using detail::ByteReader;
-using detail::ByteWriter;
+using codec::ByteReader;
+using codec::ByteWriter;
 
 constexpr std::size_t kMagicSize = kWfnnMagic.size();
 constexpr std::string_view kOptimiser = "sgd";
@@ -184,7 +184,7 @@ std::string WfnnLearner::Serialize() const {
   std::string& bytes = w.Bytes();
   const uint64_t total = bytes.size() + sizeof(uint64_t);
   std::memcpy(bytes.data() + size_at, &total, sizeof(total));
-  w.Put<uint64_t>(detail::Fnv1a64(bytes));
+  w.Put<uint64_t>(codec::Fnv1a64(bytes));
   return std::move(w.Bytes());
 }
 
@@ -213,7 +213,7 @@ std::unique_ptr<WfnnLearner> WfnnLearner::Deserialize(const std::string& bytes) 
   if (algorithm != kWfnnAlgorithm) {
     r.Fail("algorithm is '" + algorithm + "', expected '" + std::string(kWfnnAlgorithm) + "'");
   }
-  if (detail::Fnv1a64(body) != stored_hash) r.Fail("checksum mismatch: the data is corrupt");
+  if (codec::Fnv1a64(body) != stored_hash) r.Fail("checksum mismatch: the data is corrupt");
 
   const auto state_size = r.Get<int32_t>("state size");
   const auto action_size = r.Get<int32_t>("action size");

@@ -7,6 +7,7 @@
 
 #include "pursuit/core/errors.hpp"
 
+#include "pursuit/learn/checkpoint_codec.hpp"
 #include "pursuit/learn/checkpoint_description.hpp"
 
 namespace pursuit::learn {
@@ -47,12 +48,12 @@ TEST(CheckpointDescription, ACheckpointWithoutOneIsTheLearnersBytesAlone) {
 
 TEST(CheckpointDescription, ADamagedDescriptionIsRefused) {
   const std::string bytes = DescribeCheckpoint(Example(), "learner");
-  EXPECT_THROW(SplitCheckpoint(bytes.substr(0, 40)), std::invalid_argument);  // cut short
+  EXPECT_THROW(SplitCheckpoint(bytes.substr(0, 40)), CheckpointFormatError);  // cut short
   std::string bad_json = bytes;
   bad_json[bytes.find('{')] = '[';
-  EXPECT_THROW(SplitCheckpoint(bad_json), std::invalid_argument);
-  EXPECT_THROW(SplitCheckpoint("pursuit-checkpoint 1\nten\n{}"), std::invalid_argument);
-  EXPECT_THROW(SplitCheckpoint("pursuit-checkpoint 1\n"), std::invalid_argument);
+  EXPECT_THROW(SplitCheckpoint(bad_json), CheckpointFormatError);
+  EXPECT_THROW(SplitCheckpoint("pursuit-checkpoint 1\nten\n{}"), CheckpointFormatError);
+  EXPECT_THROW(SplitCheckpoint("pursuit-checkpoint 1\n"), CheckpointFormatError);
 }
 
 TEST(CheckpointDescription, IsReadFromAFileWithoutItsLearnerBytes) {

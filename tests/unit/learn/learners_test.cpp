@@ -156,7 +156,8 @@ TEST_F(PolicyRegistryFiles, WfnnCheckpointStillLoads) {
   const auto policy = LoadLearnerCheckpoint(path, config.state_size, config.action_size);
   EXPECT_EQ(policy->Name(), "wfnn");
   const std::string error = LoadError(path, config.state_size + 1, config.action_size);
-  EXPECT_NE(error.find("checkpoint " + path + ": wfnn policy expects observation size"),
+  EXPECT_NE(error.find("checkpoint " + path + ": a wfnn checkpoint for 5 observations and 1 "
+                       "action, but this scenario needs 6 observations and 1 action"),
             std::string::npos)
       << error;
 }

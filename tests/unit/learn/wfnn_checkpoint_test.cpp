@@ -4,6 +4,7 @@
 #include <random>
 #include <string>
 
+#include "pursuit/learn/checkpoint_codec.hpp"
 #include "pursuit/learn/wfnn.hpp"
 
 namespace pursuit::learn {
@@ -53,7 +54,7 @@ void ExpectSameState(const WfnnLearner& a, const WfnnLearner& b) {
 std::string ErrorOf(const std::string& bytes) {
   try {
     WfnnLearner::Deserialize(bytes);
-  } catch (const std::invalid_argument& e) {
+  } catch (const CheckpointFormatError& e) {
     return e.what();
   }
   return "";
@@ -131,7 +132,7 @@ TEST(WfnnCheckpoint, CheckCompatibleNamesExpectedAndFoundSizes) {
   try {
     learner.CheckCompatible(4, 2);
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const CheckpointFormatError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("expects observation size 5 and action size 1"), std::string::npos) << what;
     EXPECT_NE(what.find("found observation size 4 and action size 2"), std::string::npos) << what;

@@ -33,7 +33,7 @@ struct DescribedCheckpoint {
   std::optional<CheckpointDescription> description;  // none for a checkpoint without one
   std::string_view learner_bytes;                    // a view into the bytes given
 };
-// Splits checkpoint bytes. Throws std::invalid_argument for a description that is cut short or
+// Splits checkpoint bytes. Throws CheckpointFormatError for a description that is cut short or
 // not valid JSON.
 DescribedCheckpoint SplitCheckpoint(std::string_view bytes);
 

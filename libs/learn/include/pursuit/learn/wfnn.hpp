@@ -118,10 +118,10 @@ class WfnnLearner final : public Policy {
   ReplayBuffer ReplayContents() const;
 
   std::string Serialize() const;
-  // Throws std::invalid_argument naming the problem: wrong magic, unsupported version, other
+  // Throws CheckpointFormatError naming the problem: wrong magic, unsupported version, other
   // algorithm, truncated or corrupt data, invalid config.
   static std::unique_ptr<WfnnLearner> Deserialize(const std::string& bytes);
-  // Throws std::invalid_argument naming expected and found sizes when they differ.
+  // Throws CheckpointFormatError naming expected and found sizes when they differ.
   void CheckCompatible(int observation_size, int action_size) const;
 
  private:
