@@ -7,8 +7,9 @@
 #                        perception   PerceptionService
 #                        learner      LearnerService
 #                        evaluator    EvaluatorService
-#                        coordinator  RunTraining and the report it writes (report is also read by
-#                                     the `pursuit` CLI, which links the coordinator anyway)
+#                        coordinator  RunTraining (a TrainingRun of parts with one job each: see
+#                                     training_run.hpp) and the report it writes (report is also
+#                                     read by the `pursuit` CLI, which links the coordinator anyway)
 #                      and a thin main.cpp that links its own library and nothing of the others.
 #   services/common/   what several services share: Service, status board and peers, topic
 #                      names, conversions, main support (all services); the experiment (learner,
@@ -66,8 +67,16 @@ target_link_libraries(pursuit_evaluator_service
   PRIVATE pursuit::robots pursuit::warnings)
 
 add_library(pursuit_coordinator_service STATIC
+  coordinator/src/checkpoint_client.cpp
   coordinator/src/coordinator.cpp
-  coordinator/src/report.cpp)
+  coordinator/src/eval_curve.cpp
+  coordinator/src/experience_publisher.cpp
+  coordinator/src/learner_watch.cpp
+  coordinator/src/metrics_log.cpp
+  coordinator/src/report.cpp
+  coordinator/src/report_builder.cpp
+  coordinator/src/training_run.cpp
+  coordinator/src/training_tally.cpp)
 add_library(pursuit::coordinator_service ALIAS pursuit_coordinator_service)
 target_include_directories(pursuit_coordinator_service PUBLIC coordinator/include)
 target_link_libraries(pursuit_coordinator_service

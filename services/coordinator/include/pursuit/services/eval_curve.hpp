@@ -1,0 +1,42 @@
+#pragma once
+// eval.every: the evaluator runs the newest checkpoint, frozen, on the training scenario after
+// every N episodes (report.json's eval_curve). The run pauses for it (no episode in flight, so
+// none competes for slots or outlives its lease), and train_s at each point leaves the pauses
+// out: PausedS() is what the run's clocks subtract.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "pursuit/core/clock.hpp"
+#include "pursuit/services/experiment.hpp"
+#include "pursuit/services/training_tally.hpp"
+#include "pursuit/transport/participant.hpp"
+
+namespace pursuit::services {
+
+class EvalCurve {
+ public:
+  // `wall`: the run's clock.
+  EvalCurve(transport::Participant& participant, std::string client_id,
+            const Experiment& experiment, const core::Stopwatch& wall);
+
+  // Evaluates `checkpoint_path` at the point `tally` has reached. A failed evaluation is logged
+  // and recorded in its point; the run goes on.
+  void EvaluateAt(const std::string& checkpoint_path, const TrainingTally& tally);
+  double PausedS() const { return paused_s_; }
+  // report.json's eval_curve: the points, with what the training scenario's robot reads from
+  // them (the head: the first point that pursues with lag within one control period).
+  nlohmann::json Json() const;
+
+ private:
+  transport::Participant& participant_;
+  const std::string client_id_;
+  const Experiment& experiment_;
+  const core::Stopwatch& wall_;
+  nlohmann::json points_ = nlohmann::json::array();
+  double paused_s_ = 0.0;
+};
+
+}  // namespace pursuit::services

@@ -1,0 +1,59 @@
+#include "pursuit/services/eval_curve.hpp"
+
+#include "pursuit/core/logging.hpp"
+#include "pursuit/core/seeding.hpp"
+#include "pursuit/robots/registry.hpp"
+#include "pursuit/services/coordinator.hpp"
+#include "pursuit/services/report.hpp"
+
+namespace pursuit::services {
+
+EvalCurve::EvalCurve(transport::Participant& participant, std::string client_id,
+                     const Experiment& experiment, const core::Stopwatch& wall)
+    : participant_(participant),
+      client_id_(std::move(client_id)),
+      experiment_(experiment),
+      wall_(wall) {}
+
+void EvalCurve::EvaluateAt(const std::string& checkpoint_path, const TrainingTally& tally) {
+  auto log = core::Logger("coordinator");
+  const std::string& scenario = experiment_.train.scenario;
+  const uint64_t episodes = tally.episodes_done;
+  const uint64_t env_steps = tally.env_steps;
+  // The pause is timed on the run's own clock from the instant the point is stamped, so the
+  // point's train_s can never exceed a train_s read later (a second stopwatch started a moment
+  // earlier could, by microseconds).
+  const double pause_began_s = wall_.Seconds();
+  nlohmann::json point = {{"episodes", episodes},
+                          {"env_steps", env_steps},
+                          {"train_s", tally.train_s_before + pause_began_s - paused_s_}};
+  try {
+    nlohmann::json result = RequestEvaluation(
+        participant_, client_id_, checkpoint_path, scenario,
+        ScenarioOverrides(experiment_, scenario), static_cast<uint32_t>(experiment_.eval.episodes),
+        1, core::Mix64(experiment_.seed + 1), 600.0);
+    result.erase("trace");
+    point["result"] = result;
+    log->info("evaluation after {} episodes ({} steps): {}", episodes, env_steps,
+              FormatMetrics(result, scenario));
+  } catch (const std::exception& e) {  // the run goes on; the point records why it is empty
+    log->warn("evaluation after {} episodes failed: {}", episodes, e.what());
+    point["error"] = e.what();
+  }
+  points_.push_back(point);
+  paused_s_ += wall_.Seconds() - pause_began_s;
+}
+
+nlohmann::json EvalCurve::Json() const {
+  nlohmann::json curve = {{"every_episodes", experiment_.eval.every},
+                          {"scenario", experiment_.train.scenario},
+                          {"points", points_},
+                          {"paused_s", paused_s_}};
+  robots::Robots()
+      .Build(experiment_.train.scenario,
+             ScenarioOverrides(experiment_, experiment_.train.scenario), "run")
+      ->DescribeEvalCurve(curve);
+  return curve;
+}
+
+}  // namespace pursuit::services
