@@ -125,21 +125,9 @@ std::string EvaluationOverrides(const std::string& policy, const std::string& sc
       scenario);
 }
 
-Experiment ExperimentFrom(core::ConfigNode root, const std::string& file,
-                          const std::vector<std::string>& overrides) {
-  for (const auto& o : overrides) root.ApplyOverride(o);
-  std::vector<std::string> top_keys{"name", "seed", "train", "eval", "services", "learner",
-                                    "scenarios"};
-  for (const auto& k : learn::LearnerTopLevelKeys()) top_keys.push_back(k);
-  root.RejectUnknownKeys(top_keys);
+namespace {
 
-  Experiment e;
-  e.source_file = file;
-  e.name = root.GetString("name", "");
-  if (e.name.empty()) root.Problems().Add(file + ": name: required (the experiment's name)");
-  e.seed = static_cast<uint64_t>(root.GetInt("seed", 1, 0, 2147483647));
-
-  const auto train = root.Child("train");
+void ReadTrain(const core::ConfigNode& train, Experiment& e) {
   train.RejectUnknownKeys(
       {"scenario", "behaviour", "episodes", "episodes_per_batch", "checkpoint_every",
        "sync_replay"});
@@ -164,8 +152,9 @@ Experiment ExperimentFrom(core::ConfigNode root, const std::string& file,
                          "is " + e.train.behaviour + " (accepted with sync_replay: " +
                          ReplayingLearners() + ")");
   }
+}
 
-  const auto eval = root.Child("eval");
+void ReadEval(const core::ConfigNode& eval, Experiment& e) {
   eval.RejectUnknownKeys({"scenarios", "policies", "episodes", "repeats", "every"});
   // Default: every scenario of the training scenario's robot.
   if (const auto* robot = robots::Robots().FindForScenario(e.train.scenario)) {
@@ -183,15 +172,19 @@ Experiment ExperimentFrom(core::ConfigNode root, const std::string& file,
                         "mid-run, which " + ReplayingLearners() + " runs write; this run trains " +
                         e.train.behaviour + " (use 0)");
   }
+}
 
-  const auto services = root.Child("services");
+void ReadServices(const core::ConfigNode& services, Experiment& e) {
   services.RejectUnknownKeys({"simulators", "slots", "lease_s", "wait_for_services_s"});
   e.services.simulators = services.GetInt("simulators", e.services.simulators, 1, 64);
   e.services.slots = services.GetInt("slots", e.services.slots, 1, 256);
   e.services.lease_s = services.GetDouble("lease_s", e.services.lease_s, 0.5, 3600.0);
   e.services.wait_for_services_s =
       services.GetDouble("wait_for_services_s", e.services.wait_for_services_s, 1.0, 3600.0);
+}
 
+// The learner section's replay keys here; each learner's own keys by its library.
+void ReadLearner(const core::ConfigNode& root, Experiment& e) {
   const auto learner = root.Child("learner");
   std::vector<std::string> learner_keys{"replay_ratio", "min_replay"};
   for (const auto& k : learn::LearnerSectionKeys()) learner_keys.push_back(k);
@@ -199,8 +192,9 @@ Experiment ExperimentFrom(core::ConfigNode root, const std::string& file,
   e.learner.replay_ratio = learner.GetDouble("replay_ratio", e.learner.replay_ratio, 0.0, 1000.0);
   e.learner.min_replay = learner.GetInt("min_replay", e.learner.min_replay, 1, 100000000);
   learn::ApplyLearnerSections(root, e.learner, e.seed);
+}
 
-  const auto scenarios = root.Child("scenarios");
+void ReadScenarios(const core::ConfigNode& scenarios, Experiment& e) {
   for (const auto& name : scenarios.Keys()) {
     CheckScenarioName(scenarios, name, name);
     const auto node = scenarios.Child(name);
@@ -210,24 +204,52 @@ Experiment ExperimentFrom(core::ConfigNode root, const std::string& file,
     }
     e.scenario_yaml[name] = node.Dump();
   }
-  root.Problems().ThrowIfAny();
+}
 
-  // The learners act at the training scenario's rate, with its observation and action spec.
-  const auto trained = robots::Robots().Build(
-      e.train.scenario, ScenarioOverrides(e, e.train.scenario), file + ": scenarios");
+// The learners act at the training scenario's rate, with its observation and action spec; a
+// hand-coded behaviour must be able to act in it.
+void CheckTrainedBehaviour(Experiment& e, const robots::Scenario& trained,
+                           const std::string& file) {
   const std::string why_not =
-      learn::FitLearners(e.learner, robots::LearnerSpecOf(*trained), e.train.behaviour);
+      learn::FitLearners(e.learner, robots::LearnerSpecOf(trained), e.train.behaviour);
   if (!why_not.empty()) {
     throw core::ConfigError({file + ": train.behaviour: " + e.train.behaviour +
                              " cannot act in scenario " + e.train.scenario + ": " + why_not});
   }
   if (!IsLearningBehaviour(e.train.behaviour)) {
     try {
-      robots::MakePolicy(e.train.behaviour, *trained, robots::Robots());
+      robots::MakePolicy(e.train.behaviour, trained, robots::Robots());
     } catch (const core::UsageError& err) {
       throw core::ConfigError({file + ": train.behaviour: " + err.what()});
     }
   }
+}
+
+}  // namespace
+
+Experiment ExperimentFrom(core::ConfigNode root, const std::string& file,
+                          const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) root.ApplyOverride(o);
+  std::vector<std::string> top_keys{"name", "seed", "train", "eval", "services", "learner",
+                                    "scenarios"};
+  for (const auto& k : learn::LearnerTopLevelKeys()) top_keys.push_back(k);
+  root.RejectUnknownKeys(top_keys);
+
+  Experiment e;
+  e.source_file = file;
+  e.name = root.GetString("name", "");
+  if (e.name.empty()) root.Problems().Add(file + ": name: required (the experiment's name)");
+  e.seed = static_cast<uint64_t>(root.GetInt("seed", 1, 0, 2147483647));
+  ReadTrain(root.Child("train"), e);
+  ReadEval(root.Child("eval"), e);
+  ReadServices(root.Child("services"), e);
+  ReadLearner(root, e);
+  ReadScenarios(root.Child("scenarios"), e);
+  root.Problems().ThrowIfAny();
+
+  const auto trained = robots::Robots().Build(
+      e.train.scenario, ScenarioOverrides(e, e.train.scenario), file + ": scenarios");
+  CheckTrainedBehaviour(e, *trained, file);
   CheckEvaluations(e, *trained);
   e.effective_yaml = root.Dump() + "\n";
   return e;
