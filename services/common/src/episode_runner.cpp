@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <set>
 #include <thread>
 #include <stdexcept>
@@ -115,6 +116,20 @@ void EpisodeRunner::Dispatch(const coord::Assignment& a, bool stop) {
   commands_.Write(c);
 }
 
+// One Run's state: the scheduler's leases, the assembler's open episodes, and the open attempts.
+struct EpisodeRunner::RunState {
+  explicit RunState(double lease_s) : scheduler(lease_s) {}
+  // The attempt is over here (finished, lost or expired).
+  void Close(const coord::EpisodeKey& key) {
+    env_of.erase(key);
+    running.erase(key);
+  }
+  coord::EpisodeScheduler scheduler;
+  coord::TransitionAssembler assembler;
+  std::map<coord::EpisodeKey, coord::Assignment> running;  // open attempts, to stop them
+  std::map<coord::EpisodeKey, uint32_t> env_of;             // open attempt -> env id
+};
+
 void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
                         const OnEpisode& on_episode, const std::atomic<bool>& stop,
                         const RunHooks& hooks) {
@@ -128,53 +143,26 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
     std::atomic<bool>& flag;
     ~NotRunning() { flag = false; }
   } not_running{running_};
-  coord::EpisodeScheduler scheduler(options_.lease_s);
-  coord::TransitionAssembler assembler;
-  assembler.SetStreaming(static_cast<bool>(hooks.on_transitions));
-  std::map<coord::EpisodeKey, coord::Assignment> running;  // open attempts, to stop them
-  for (const auto& e : episodes) scheduler.Enqueue(e);
+  RunState state(options_.lease_s);
+  state.assembler.SetStreaming(static_cast<bool>(hooks.on_transitions));
+  for (const auto& e : episodes) state.scheduler.Enqueue(e);
   const double timeout = options_.timeout_s > 0 ? options_.timeout_s : 4.0 * options_.lease_s;
   double last_progress = core::MonotonicSeconds();
-  std::map<coord::EpisodeKey, uint32_t> env_of;  // open attempt -> env id
 
-  while (!scheduler.Idle() && !stop) {
+  while (!state.scheduler.Idle() && !stop) {
     if (hooks.enough && hooks.enough()) {
-      for (const auto& [key, assignment] : running) Dispatch(assignment, true);
-      log->info("run ends early: {} episode(s) still running were stopped", running.size());
+      for (const auto& [key, assignment] : state.running) Dispatch(assignment, true);
+      log->info("run ends early: {} episode(s) still running were stopped", state.running.size());
       break;
     }
-    const double now = core::MonotonicSeconds();
-    RefreshSimulators(scheduler);
-    for (const auto& key : lost_attempts_) {
-      assembler.Abandon(key);
-      env_of.erase(key);
-      running.erase(key);
-    }
-    lost_attempts_.clear();
-    for (const auto& a : scheduler.Assign(now)) {
-      const coord::EpisodeKey key{a.spec.episode_id, a.attempt};
-      assembler.Expect(key, a.env_id);
-      env_of[key] = a.env_id;
-      running[key] = a;
-      Dispatch(a);
-    }
-    for (const auto& a : scheduler.ExpireLeases(now)) {
-      const coord::EpisodeKey key{a.spec.episode_id, a.attempt};
-      log->warn("episode {} attempt {} on {} slot {}: no sample for {:.1f} s, re-running it",
-                key.episode_id, key.attempt, a.simulator_id, a.slot, options_.lease_s);
-      assembler.Abandon(key);
-      env_of.erase(key);
-      running.erase(key);
-      ++counters_.retried;
-    }
-
+    Schedule(state, core::MonotonicSeconds());
     auto first = events_.Pop(std::chrono::milliseconds(50));
     if (!first) {
       if (core::MonotonicSeconds() - last_progress > timeout) {
         throw std::runtime_error(
             "no progress for " + std::to_string(static_cast<int>(timeout)) + " s with " +
-            std::to_string(scheduler.InFlight()) + " episode(s) running on " +
-            std::to_string(scheduler.Slots()) +
+            std::to_string(state.scheduler.InFlight()) + " episode(s) running on " +
+            std::to_string(state.scheduler.Slots()) +
             " simulator slot(s); is every service (simulator, perception, learner) up?");
       }
       continue;
@@ -183,49 +171,80 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
     batch.push_front(std::move(*first));
     const double t = core::MonotonicSeconds();
     last_progress = t;
-    for (auto& e : batch) {
-      std::visit(
-          [&](auto& m) {
-            const coord::EpisodeKey key = KeyOf(m);
-            auto env = env_of.find(key);
-            if (env != env_of.end()) scheduler.Touch(env->second, key, t);
-            using T = std::decay_t<decltype(m)>;
-            if constexpr (std::is_same_v<T, msg::Observation>) {
-              assembler.AddObservation(key, m.step(), FromMsg(m));
-            } else if constexpr (std::is_same_v<T, msg::Action>) {
-              if (env != env_of.end()) {  // an action of this run's open episodes
-                if (m.policy_version() < counters_.max_policy_version) {
-                  ++counters_.version_regressions;
-                } else {
-                  counters_.max_policy_version = m.policy_version();
-                }
-              }
-              assembler.AddAction(key, m.step(), FromMsg(m));
-            } else {
-              assembler.AddReward(key, m.step(), FromMsg(m));
-            }
-          },
-          e);
-    }
-    if (hooks.on_transitions) {
-      auto ready = assembler.TakeStreamed();
-      if (!ready.empty()) hooks.on_transitions(std::move(ready));
-    }
-    for (auto& done : assembler.TakeCompleted()) {
-      scheduler.Finish(done.env_id, done.key);
-      env_of.erase(done.key);
-      running.erase(done.key);
-      if (done.failed) {
-        ++counters_.failed;
-        log->error("episode {} failed: {}", done.key.episode_id, done.failure);
-      } else {
-        ++counters_.committed;
-      }
-      on_episode(std::move(done));
-    }
+    for (auto& e : batch) Apply(state, e, t);
+    HandOver(state, on_episode, hooks);
   }
-  counters_.duplicates = assembler.Duplicates();
-  counters_.stale = assembler.Stale();
+  counters_.duplicates = state.assembler.Duplicates();
+  counters_.stale = state.assembler.Stale();
+}
+
+void EpisodeRunner::Schedule(RunState& state, double now) {
+  RefreshSimulators(state.scheduler);
+  for (const auto& key : lost_attempts_) {
+    state.assembler.Abandon(key);
+    state.Close(key);
+  }
+  lost_attempts_.clear();
+  for (const auto& a : state.scheduler.Assign(now)) {
+    const coord::EpisodeKey key{a.spec.episode_id, a.attempt};
+    state.assembler.Expect(key, a.env_id);
+    state.env_of[key] = a.env_id;
+    state.running[key] = a;
+    Dispatch(a);
+  }
+  for (const auto& a : state.scheduler.ExpireLeases(now)) {
+    const coord::EpisodeKey key{a.spec.episode_id, a.attempt};
+    core::Logger("runner")->warn(
+        "episode {} attempt {} on {} slot {}: no sample for {:.1f} s, re-running it",
+        key.episode_id, key.attempt, a.simulator_id, a.slot, options_.lease_s);
+    state.assembler.Abandon(key);
+    state.Close(key);
+    ++counters_.retried;
+  }
+}
+
+void EpisodeRunner::Apply(RunState& state, Event& event, double t) {
+  std::visit(
+      [&](auto& m) {
+        const coord::EpisodeKey key = KeyOf(m);
+        auto env = state.env_of.find(key);
+        if (env != state.env_of.end()) state.scheduler.Touch(env->second, key, t);
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<T, msg::Observation>) {
+          state.assembler.AddObservation(key, m.step(), FromMsg(m));
+        } else if constexpr (std::is_same_v<T, msg::Action>) {
+          if (env != state.env_of.end()) {  // an action of this run's open episodes
+            if (m.policy_version() < counters_.max_policy_version) {
+              ++counters_.version_regressions;
+            } else {
+              counters_.max_policy_version = m.policy_version();
+            }
+          }
+          state.assembler.AddAction(key, m.step(), FromMsg(m));
+        } else {
+          state.assembler.AddReward(key, m.step(), FromMsg(m));
+        }
+      },
+      event);
+}
+
+void EpisodeRunner::HandOver(RunState& state, const OnEpisode& on_episode,
+                             const RunHooks& hooks) {
+  if (hooks.on_transitions) {
+    auto ready = state.assembler.TakeStreamed();
+    if (!ready.empty()) hooks.on_transitions(std::move(ready));
+  }
+  for (auto& done : state.assembler.TakeCompleted()) {
+    state.scheduler.Finish(done.env_id, done.key);
+    state.Close(done.key);
+    if (done.failed) {
+      ++counters_.failed;
+      core::Logger("runner")->error("episode {} failed: {}", done.key.episode_id, done.failure);
+    } else {
+      ++counters_.committed;
+    }
+    on_episode(std::move(done));
+  }
 }
 
 }  // namespace pursuit::services

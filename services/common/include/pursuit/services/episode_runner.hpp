@@ -88,6 +88,12 @@ class EpisodeRunner {
   std::unique_ptr<Readers> OpenReaders(const RunHooks& hooks);
   // Adds slots of new simulators and re-queues the episodes of simulators that went away.
   void RefreshSimulators(coord::EpisodeScheduler& scheduler);
+  // The parts of one Run's loop: assign free slots and expire leases; apply one sample; hand
+  // streamed transitions and finished episodes to the caller.
+  struct RunState;
+  void Schedule(RunState& state, double now);
+  void Apply(RunState& state, Event& event, double t);
+  void HandOver(RunState& state, const OnEpisode& on_episode, const RunHooks& hooks);
   void Dispatch(const coord::Assignment& a, bool stop = false);
 
   const PeerDirectory& peers_;
