@@ -91,49 +91,91 @@ void AddTrainOptions(CLI::App& cmd, TrainArgs& args) {
   cmd.callback([&cmd, &args] { args.domain_given = cmd.count("--domain") > 0; });
 }
 
+namespace {
+// The experiment file to run: the one given, or a resumed run directory's config.yaml. Throws
+// core::UsageError for arguments that do not go together.
+std::string ExperimentFileOf(const TrainArgs& args) {
+  const bool resume = !args.resume.empty();
+  if (resume == !args.experiment.empty()) {
+    throw core::UsageError(resume ? "give either an experiment or --resume <run-dir>, not both"
+                                  : "give an experiment YAML, or --resume <run-dir>");
+  }
+  std::string experiment_file = args.experiment;
+  if (resume) {
+    if (!args.out.empty()) {
+      throw core::UsageError("--out with --resume: a resumed run stays in its run directory");
+    }
+    if (!std::filesystem::is_directory(args.resume)) {
+      throw core::UsageError("--resume " + args.resume + ": no such run directory");
+    }
+    experiment_file = args.resume + "/config.yaml";
+    if (!std::filesystem::is_regular_file(experiment_file)) {
+      throw core::UsageError("--resume " + args.resume +
+                             ": no config.yaml in it (not a run directory of pursuit train)");
+    }
+  }
+  if (args.restart_failed && args.attach) {
+    throw core::UsageError(
+        "--restart-failed restarts the services pursuit train starts; attached services are "
+        "restarted by whoever runs them (deploy/systemd's units restart on failure)");
+  }
+  return experiment_file;
+}
+
+// --resume's checkpoint, its resume begun at `started`.
+services::ResumePoint ResumePointOf(const TrainArgs& args, const services::Experiment& experiment,
+                                    double started) {
+  if (!services::IsReplayingBehaviour(experiment.train.behaviour)) {
+    throw core::UsageError("--resume " + args.resume + ": the run trains " +
+                           experiment.train.behaviour + "; resuming supports " +
+                           services::ReplayingLearners() + " runs");
+  }
+  services::ResumePoint point = services::LoadResumePoint(args.resume);
+  point.started_at = started;
+  core::Logger("pursuit")->info("resuming {} from checkpoint {} ({} of {} episodes done)",
+                                args.resume, point.seq, point.ledger.value("episodes_done", 0),
+                                experiment.train.episodes);
+  return point;
+}
+
+// Every service of the run as a local process (the embedded default; not with --attach).
+std::unique_ptr<services::ServiceSupervisor> StartLocalServices(
+    const TrainArgs& args, const services::Experiment& experiment, coord::RunDirectory& run,
+    int domain, const std::string& out) {
+  services::LocalServices local;
+  local.simulators = experiment.services.simulators;
+  local.slots = experiment.services.slots;
+  local.evaluator = !experiment.eval.scenarios.empty();
+  local.learner_args = {"--experiment", run.File("config.yaml")};
+  auto supervisor = std::make_unique<services::ServiceSupervisor>(
+      services::LocalServiceCommands(local, domain, out + "/logs", args.flags.log_level),
+      args.restart_failed);
+  core::Logger("pursuit")->info("started {} local services on DDS domain {} (logs in {}/logs)",
+                                supervisor->Size(), domain, out);
+  return supervisor;
+}
+
+void PrintSummary(const nlohmann::json& report, const std::string& out) {
+  if (report.contains("eval_by_policy")) {
+    std::printf("%s", services::FormatEvalTable(report["eval_by_policy"]).c_str());
+  }
+  std::printf("%llu env steps, %llu episodes in %.1f s\n",
+              static_cast<unsigned long long>(report["env_steps"].get<uint64_t>()),
+              static_cast<unsigned long long>(report["episodes"].get<uint64_t>()),
+              report["wall_s"].get<double>());
+  std::printf("run directory: %s\n", out.c_str());
+}
+}  // namespace
+
 int RunTrain(TrainArgs& args) {
   return services::GuardedMain("pursuit train", [&] {
     core::SetupLogging(args.flags.log_level);
     const double started = core::MonotonicSeconds();
     const bool resume = !args.resume.empty();
-    if (resume == !args.experiment.empty()) {
-      throw core::UsageError(resume ? "give either an experiment or --resume <run-dir>, not both"
-                                    : "give an experiment YAML, or --resume <run-dir>");
-    }
+    const services::Experiment experiment =
+        services::LoadExperiment(ExperimentFileOf(args), args.sets);
     std::optional<services::ResumePoint> point;
-    std::string experiment_file = args.experiment;
-    if (resume) {
-      if (!args.out.empty()) {
-        throw core::UsageError("--out with --resume: a resumed run stays in its run directory");
-      }
-      if (!std::filesystem::is_directory(args.resume)) {
-        throw core::UsageError("--resume " + args.resume + ": no such run directory");
-      }
-      experiment_file = args.resume + "/config.yaml";
-      if (!std::filesystem::is_regular_file(experiment_file)) {
-        throw core::UsageError("--resume " + args.resume +
-                               ": no config.yaml in it (not a run directory of pursuit train)");
-      }
-    }
-    if (args.restart_failed && args.attach) {
-      throw core::UsageError(
-          "--restart-failed restarts the services pursuit train starts; attached services are "
-          "restarted by whoever runs them (deploy/systemd's units restart on failure)");
-    }
-    const services::Experiment experiment = services::LoadExperiment(experiment_file, args.sets);
-    if (resume) {
-      if (!services::IsReplayingBehaviour(experiment.train.behaviour)) {
-        throw core::UsageError("--resume " + args.resume + ": the run trains " +
-                               experiment.train.behaviour + "; resuming supports " +
-                               services::ReplayingLearners() + " runs");
-      }
-      point = services::LoadResumePoint(args.resume);
-      point->started_at = started;
-      core::Logger("pursuit")->info("resuming {} from checkpoint {} ({} of {} episodes done)",
-                                    args.resume, point->seq,
-                                    point->ledger.value("episodes_done", 0),
-                                    experiment.train.episodes);
-    }
+    if (resume) point = ResumePointOf(args, experiment, started);
     const int domain = args.attach || args.domain_given ? args.flags.domain : PrivateDomain();
     const std::string out = resume ? args.resume
                                    : args.out.empty() ? coord::DefaultRunPath(experiment.name)
@@ -149,18 +191,7 @@ int RunTrain(TrainArgs& args) {
     });
     services::CleanStaleSharedMemoryAtStart();
     std::unique_ptr<services::ServiceSupervisor> local_services;
-    if (!args.attach) {
-      services::LocalServices local;
-      local.simulators = experiment.services.simulators;
-      local.slots = experiment.services.slots;
-      local.evaluator = !experiment.eval.scenarios.empty();
-      local.learner_args = {"--experiment", run.File("config.yaml")};
-      local_services = std::make_unique<services::ServiceSupervisor>(
-          services::LocalServiceCommands(local, domain, out + "/logs", args.flags.log_level),
-          args.restart_failed);
-      core::Logger("pursuit")->info("started {} local services on DDS domain {} (logs in {}/logs)",
-                                    local_services->Size(), domain, out);
-    }
+    if (!args.attach) local_services = StartLocalServices(args, experiment, run, domain, out);
     transport::Participant participant({domain, "pursuit-coordinator"});
     services::CoordinatorOptions options;
     options.service_id = args.flags.id;
@@ -170,14 +201,7 @@ int RunTrain(TrainArgs& args) {
     }
     const nlohmann::json report = RunSurvivingLearnerLoss(participant, experiment, run, options,
                                                           stop, args.attach || args.restart_failed);
-    if (report.contains("eval_by_policy")) {
-      std::printf("%s", services::FormatEvalTable(report["eval_by_policy"]).c_str());
-    }
-    std::printf("%llu env steps, %llu episodes in %.1f s\n",
-                static_cast<unsigned long long>(report["env_steps"].get<uint64_t>()),
-                static_cast<unsigned long long>(report["episodes"].get<uint64_t>()),
-                report["wall_s"].get<double>());
-    std::printf("run directory: %s\n", out.c_str());
+    PrintSummary(report, out);
     if (local_services) local_services->StopAll();
     return stop ? 130 : 0;
   });
