@@ -1,4 +1,4 @@
-foreach(lib core transport sim perception learn eval coord robots)
+foreach(lib core transport sim perception learn eval coord robots coordinator)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt")
     add_subdirectory(${lib})
   endif()
