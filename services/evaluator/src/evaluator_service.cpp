@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
 #include <thread>
 
 #include "pursuit/core/errors.hpp"
@@ -13,6 +15,40 @@
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
+
+namespace {
+// Hands finished episodes on in episode-id order rather than in the order they finish, so that
+// an evaluation's sums (floating point) are the same from run to run: an episode that finishes
+// before those ahead of it waits here (about as many as there are simulator slots).
+class InIdOrder {
+ public:
+  using Add = std::function<void(coord::CompletedEpisode&&)>;
+  InIdOrder(const std::vector<coord::EpisodeSpec>& specs, Add add)
+      : specs_(specs), add_(std::move(add)) {}
+  void Finished(coord::CompletedEpisode&& ep) {
+    const uint64_t id = ep.key.episode_id;
+    waiting_.emplace(id, std::move(ep));
+    while (next_ < specs_.size()) {
+      auto it = waiting_.find(specs_[next_].episode_id);
+      if (it == waiting_.end()) break;
+      add_(std::move(it->second));
+      waiting_.erase(it);
+      ++next_;
+    }
+  }
+  // The run ended early (stopped): the rest, in id order.
+  void Flush() {
+    for (auto& [id, ep] : waiting_) add_(std::move(ep));
+    waiting_.clear();
+  }
+
+ private:
+  const std::vector<coord::EpisodeSpec>& specs_;
+  const Add add_;
+  std::map<uint64_t, coord::CompletedEpisode> waiting_;
+  size_t next_ = 0;
+};
+}  // namespace
 
 using transport::Purpose;
 
@@ -171,23 +207,27 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
     const auto evaluation = scenario->MakeEvaluation(static_cast<int>(request.repeats()));
     nlohmann::json first_trace;
     uint64_t failed = 0;
+    InIdOrder in_order(specs, [&](coord::CompletedEpisode&& ep) {
+      const auto r = static_cast<int>(repeat_of.at(ep.key.episode_id));
+      if (ep.failed) {
+        ++failed;
+        evaluation->AddFailed(r);  // counts as unsuccessful
+        return;
+      }
+      evaluation->AddEpisode(r, ep);
+      if (ep.key.episode_id == traced) {
+        std::lock_guard<std::mutex> lock(images_mutex);
+        first_trace = scenario->Trace(ep, images);
+      }
+    });
     runner_.Run(
         specs,
         [&](coord::CompletedEpisode&& ep) {
           ++episodes_;
-          const auto r = static_cast<int>(repeat_of.at(ep.key.episode_id));
-          if (ep.failed) {
-            ++failed;
-            evaluation->AddFailed(r);  // counts as unsuccessful
-            return;
-          }
-          evaluation->AddEpisode(r, ep);
-          if (ep.key.episode_id == traced) {
-            std::lock_guard<std::mutex> lock(images_mutex);
-            first_trace = scenario->Trace(ep, images);
-          }
+          in_order.Finished(std::move(ep));
         },
         StopFlag(), ActingHooks());
+    in_order.Flush();
     report = Answer(evaluation->Summary(), request, failed, std::move(first_trace));
   } catch (const std::exception& e) {
     log->error("eval request {} from {}: {}", request.request_id(), request.client_id(), e.what());
