@@ -12,6 +12,7 @@
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
+#include "pursuit/learn/learners.hpp"
 #include "pursuit/services/child_process.hpp"
 #include "pursuit/services/coordinator.hpp"
 #include "pursuit/services/experiment.hpp"
@@ -44,10 +45,9 @@ nlohmann::json RunSurvivingLearnerLoss(transport::Participant& participant,
     } catch (const services::LearnerLost& lost) {
       const std::string how = "; continue it with: pursuit train --resume " + run.Path();
       if (stop) throw;
-      if (!services::IsReplayingBehaviour(experiment.train.behaviour)) {
+      if (!services::IsLearningBehaviour(experiment.train.behaviour)) {
         throw std::runtime_error(std::string(lost.what()) + "; a " + experiment.train.behaviour +
-                                 " run cannot continue without it (continuing supports " +
-                                 services::ReplayingLearners() + ")");
+                                 " run learns nothing and has no checkpoint to continue from");
       }
       if (!learners_come_back) {
         throw std::runtime_error(std::string(lost.what()) +
@@ -125,16 +125,16 @@ std::string ExperimentFileOf(const TrainArgs& args) {
 // --resume's checkpoint, its resume begun at `started`.
 services::ResumePoint ResumePointOf(const TrainArgs& args, const services::Experiment& experiment,
                                     double started) {
-  if (!services::IsReplayingBehaviour(experiment.train.behaviour)) {
+  if (!services::IsLearningBehaviour(experiment.train.behaviour)) {
     throw core::UsageError("--resume " + args.resume + ": the run trains " +
-                           experiment.train.behaviour + "; resuming supports " +
-                           services::ReplayingLearners() + " runs");
+                           experiment.train.behaviour + ", which learns nothing; resuming " +
+                           "supports the runs of a learner (" +
+                           core::JoinNames(learn::LearnerNames()) + ")");
   }
   services::ResumePoint point = services::LoadResumePoint(args.resume);
   point.started_at = started;
-  core::Logger("pursuit")->info("resuming {} from checkpoint {} ({} of {} episodes done)",
-                                args.resume, point.seq, point.ledger.value("episodes_done", 0),
-                                experiment.train.episodes);
+  core::Logger("pursuit")->info("resuming {} from checkpoint {} ({} episodes done)",
+                                args.resume, point.seq, point.ledger.value("episodes_done", 0));
   return point;
 }
 

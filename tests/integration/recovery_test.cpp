@@ -1,8 +1,8 @@
-// Recovery of a WFNN run (issue: training that survives) from a learner killed while it writes a
+// Recovery of a WFNN run (and of a PPO run whose learner is killed) (issue: training that survives) from a learner killed while it writes a
 // checkpoint, from a learner killed under `pursuit train --restart-failed`, and from a killed
 // coordinator. After each the run completes with every committed transition received exactly
 // once, and weight versions never go backwards; without --restart-failed the loss is a clear
-// error. Domains 191-194.
+// error. Domains 191-194 and 215.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -180,6 +180,31 @@ TEST(Recovery, WithoutRestartFailedALostLearnerEndsTheRunWithTheResumeCommand) {
       << log;
   // What was recorded stays: the checkpoint the resume would start from.
   EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/MANIFEST.json"));
+}
+
+TEST(Recovery, APpoRunWhoseLearnerIsKilledContinuesFromItsLastCheckpoint) {
+  const std::string out = FreshRun("recover-ppo");
+  ChildProcess train({Bin("pursuit"), "train", SourceDir() + "/deploy/experiments/snake-direct.yaml",
+                      "--restart-failed", "--domain", "215", "--out", out, "--log-level", "info",
+                      "--set", "eval.scenarios=[]", "--set", "services.simulators=1", "--set",
+                      "services.slots=2", "--set", "ppo.iterations=6", "--set",
+                      "ppo.timesteps_per_batch=256", "--set", "train.checkpoint_every=2"},
+                     out + "-train.log");
+  ASSERT_GT(KillLearnerAfterFirstCheckpoint(out), 0) << ReadText(out + "-train.log");
+  const auto rc = train.Wait(240.0);
+  ASSERT_TRUE(rc.has_value()) << "the run did not finish";
+  ASSERT_EQ(*rc, 0) << ReadText(out + "-train.log");
+  const auto report = ReadJson(out + "/report.json");
+  const auto& t = report["transitions"];
+  EXPECT_EQ(t["received_by_learners"], t["published"]);
+  EXPECT_EQ(t["duplicates_at_learners"], 0);
+  EXPECT_EQ(t["version_regressions"], 0);
+  // Every update once: the restarted learner went on from the checkpoint's update.
+  EXPECT_EQ(report["ppo_iterations"], 6);
+  EXPECT_EQ(report["checkpoint"]["replay_transitions"], 6 * 256);
+  ASSERT_EQ(report.value("resumes", nlohmann::json::array()).size(), 1U) << report.dump(1);
+  EXPECT_EQ(report["resumes"][0]["identical"], true);
+  EXPECT_EQ(report["restarted_services"][0], "learner (exit -9)");
 }
 
 TEST(Recovery, KilledCoordinatorsRunIsResumedOnTheSameServices) {

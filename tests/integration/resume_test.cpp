@@ -2,7 +2,8 @@
 // coordinator's ledger through core::CheckpointStore, `pursuit train --resume <run-dir>` restores
 // the newest valid one bit for bit and runs only the episodes not yet committed, a corrupted
 // newest checkpoint costs one checkpoint, SIGINT writes a last checkpoint, and bad inputs of
-// --resume are clear errors. Domains 180-189.
+// --resume are clear errors; a PPO run resumes from the checkpoint of a batch boundary.
+// Domains 180-189, 213 and 214.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -106,6 +107,61 @@ TEST(Resume, RestoresTheCheckpointBitForBitAndRunsOnlyTheMissingEpisodes) {
   // The last 3 checkpoints are kept: the two of the first session and the one at the end.
   EXPECT_EQ(report["checkpoint"]["seq"], 3);
   EXPECT_EQ(core::CheckpointStore(out + "/checkpoints").Kept(), (std::vector<uint64_t>{1, 2, 3}));
+}
+
+// A short PPO run (seed 002's direct snake): batches of 256 steps, a checkpoint every 2 updates.
+const std::string kPpoExperiment = SourceDir() + "/deploy/experiments/snake-direct.yaml";
+const std::string kPpoShort =
+    " --log-level warn --set eval.scenarios=[] --set services.simulators=1 --set services.slots=2"
+    " --set ppo.timesteps_per_batch=256 --set train.checkpoint_every=2";
+
+// Every streamed transition reached the learner once, and the learner learned from exactly
+// `iterations` batches of them.
+void ExpectEveryPpoStepOnce(const nlohmann::json& report, int iterations) {
+  const auto& t = report["transitions"];
+  EXPECT_EQ(t["received_by_learners"], t["published"]);
+  EXPECT_EQ(t["duplicates_at_learners"], 0);
+  EXPECT_EQ(t["version_regressions"], 0);
+  EXPECT_EQ(report["ppo_iterations"], iterations);
+  EXPECT_EQ(report["checkpoint"]["replay_updates"], iterations);
+  EXPECT_EQ(report["checkpoint"]["replay_transitions"], iterations * 256);  // steps learned
+}
+
+TEST(Resume, APpoRunResumesFromTheCheckpointOfABatchBoundary) {
+  const std::string out = FreshDir("resume-ppo");
+  auto r = RunCommand(Bin("pursuit") + " train " + kPpoExperiment + " --out " + out +
+                      " --domain 213 --set ppo.iterations=4" + kPpoShort);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto first = ReadJson(out + "/report.json");
+  ExpectEveryPpoStepOnce(first, 4);
+  // A checkpoint after update 2 (the learner as it was right then, with the ledger of that
+  // batch boundary) and the last one after update 4.
+  ASSERT_EQ(first["checkpoints"]["written"].size(), 2u) << first["checkpoints"].dump();
+  EXPECT_EQ(first["checkpoints"]["written"][0]["replay_updates"], 2);
+  const auto ledger = nlohmann::json::parse(ReadText(out + "/checkpoints/ckpt-000001.ledger"));
+  EXPECT_EQ(ledger["metrics_rows"], 2);
+  EXPECT_EQ(ledger["streamed_steps"], 512);
+  const std::string saved = ReadText(out + "/checkpoints/ckpt-000002.learner");
+
+  r = RunCommand(Bin("pursuit") + " train --resume " + out +
+                 " --domain 214 --log-level warn --set ppo.iterations=6");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = ReadJson(out + "/report.json");
+  ExpectEveryPpoStepOnce(report, 6);
+  const auto& resumed = report["resumed"];
+  EXPECT_EQ(resumed["from_checkpoint_seq"], 2);
+  EXPECT_EQ(resumed["identical"], true);
+  EXPECT_EQ(resumed["restored_sha256"], core::Sha256Hex(saved));
+  EXPECT_EQ(resumed["restored_updates"], 4);
+  // One metrics.csv: the header and a row per update, continuing.
+  const auto lines = Lines(out + "/metrics.csv");
+  ASSERT_EQ(lines.size(), 7u);
+  EXPECT_EQ(lines[5].rfind("5,", 0), 0u) << lines[5];
+  EXPECT_EQ(lines[6].rfind("6,", 0), 0u) << lines[6];
+  // The first session's committed episodes keep their returns.
+  for (size_t i = 0; i < first["episode_returns"].size(); ++i) {
+    EXPECT_EQ(report["episode_returns"][i], first["episode_returns"][i]);
+  }
 }
 
 TEST(Resume, CorruptedNewestCheckpointFallsBackToThePreviousOne) {
@@ -235,7 +291,10 @@ TEST(Resume, BadInputsAreClearErrors) {
                              tpm + "/config.yaml");
   r = RunCommand(Bin("pursuit") + " train --resume " + tpm + " --domain 186");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("resuming supports wfnn runs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the run trains tpm, which learns nothing; resuming supports the runs "
+                          "of a learner (ppo, wfnn)"),
+            std::string::npos)
+      << r.output;
 
   // A valid checkpoint whose ledger is not one.
   std::filesystem::remove_all(run + "/checkpoints");

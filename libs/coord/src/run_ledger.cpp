@@ -31,6 +31,7 @@ nlohmann::json RunLedger::ToJson(double wall_time_unix) const {
           {"env_steps", env_steps},
           {"transitions_published", transitions_published},
           {"metrics_rows", metrics_rows},
+          {"streamed_steps", streamed_steps},
           {"batch_reward", batch_reward},
           {"batch_episodes", batch_episodes},
           {"train_s", train_s},
@@ -64,6 +65,7 @@ RunLedger RunLedger::FromJson(const nlohmann::json& j) {
     l.env_steps = field("env_steps").get<uint64_t>();
     l.transitions_published = field("transitions_published").get<uint64_t>();
     l.metrics_rows = field("metrics_rows").get<int>();
+    l.streamed_steps = j.value("streamed_steps", uint64_t{0});  // absent before PPO resumed
     l.batch_reward = field("batch_reward").get<double>();
     l.batch_episodes = field("batch_episodes").get<int>();
     l.train_s = field("train_s").get<double>();

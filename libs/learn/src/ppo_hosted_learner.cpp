@@ -103,12 +103,16 @@ class PpoHostedLearner final : public HostedLearner {
   }
 
   LearnerState Restore(const std::string& bytes, unsigned min_version) override {
-    // The run's own configuration (schedule, iterations) with the checkpoint's state.
+    // What was loaded, re-serialised before it acts or learns: the checkpoint's own
+    // configuration with its state.
+    std::istringstream stored(bytes);
+    std::ostringstream again;
+    PpoLearner::Load(stored)->Serialize(again);  // CheckpointFormatError naming what is wrong
+    // It acts and learns with the run's configuration (a resumed run may lengthen its schedule,
+    // ppo.iterations) and the checkpoint's state.
     auto learner = std::make_unique<PpoLearner>(config_);
     std::istringstream in(bytes);
-    learner->Deserialize(in);  // core::UsageError naming what is wrong
-    std::ostringstream again;  // before it acts or learns
-    learner->Serialize(again);
+    learner->Deserialize(in);
     std::lock_guard<std::mutex> lock(mutex_);
     learner->RaiseVersionTo(std::max<unsigned>(min_version, host_->Learner().Version()));
     host_ = std::make_unique<PpoOnPolicyHost>(std::move(learner), iterations_);
@@ -150,7 +154,7 @@ class PpoHostedLearner final : public HostedLearner {
     std::ostringstream bytes;
     host_->Learner().Serialize(bytes);
     return {bytes.str(), static_cast<uint64_t>(host_->Learner().Iterations()),
-            static_cast<uint64_t>(host_->Counters().paired), host_->Learner().Version()};
+            static_cast<uint64_t>(host_->Learner().TimestepsSoFar()), host_->Learner().Version()};
   }
   LearnerState SnapshotAt(uint64_t update) const {
     const auto it = snapshots_.find(update);

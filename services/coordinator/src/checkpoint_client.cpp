@@ -89,9 +89,11 @@ msg::CheckpointRequest CheckpointClient::WriteRequest() const {
 }
 
 msg::CheckpointReply CheckpointClient::Write(const nlohmann::json& ledger,
-                                             uint64_t episodes_done, double wait_for_service_s) {
+                                             uint64_t episodes_done, double wait_for_service_s,
+                                             uint64_t at_update) {
   msg::CheckpointRequest request = WriteRequest();
   request.ledger(ledger.dump());
+  request.at_update(at_update);
   const msg::CheckpointReply reply = Call(request, wait_for_service_s, learner_gone_);
   written_.push_back({{"seq", reply.seq()},
                       {"episodes_done", episodes_done},

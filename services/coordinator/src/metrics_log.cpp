@@ -38,7 +38,8 @@ MetricsLog::MetricsLog(coord::RunDirectory& run, bool streaming)
   }
 }
 
-void MetricsLog::Resume(size_t rows, uint64_t seq) {
+void MetricsLog::Resume(size_t rows, uint64_t seq, uint64_t episodes_done) {
+  episodes_at_last_row_ = episodes_done;
   const size_t moved = run_.TruncateMetrics(rows);
   if (moved > 0) {
     core::Logger("coordinator")

@@ -98,9 +98,9 @@ void TrainingRun::WaitForPeers() {
 }
 
 void TrainingRun::Restore() {
-  if (!learning_ || streaming_) {
+  if (!learning_) {
     throw core::UsageError("--resume: the run trains " + experiment_.train.behaviour +
-                           "; resuming supports wfnn runs");
+                           ", which learns nothing; there is nothing to resume");
   }
   resumed_ = checkpoints_->Restore(*options_.resume, options_.version_floor);
 }
@@ -113,7 +113,8 @@ void TrainingRun::LoadLedger() {
                            std::to_string(experiment_.seed) + ")");
   }
   tally_ = TrainingTally::FromLedger(ledger, resumed_);
-  metrics_.Resume(static_cast<size_t>(tally_.metrics_rows), options_.resume->seq);
+  metrics_.Resume(static_cast<size_t>(tally_.metrics_rows), options_.resume->seq,
+                  tally_.episodes_done);
 }
 
 std::vector<coord::EpisodeSpec> TrainingRun::PlanEpisodes() const {
@@ -209,7 +210,10 @@ void TrainingRun::OnEpisode(coord::CompletedEpisode&& ep) {
     }
   }
   tally_.CountEpisode(episode, ep.failed, ep.total_reward, steps);
-  if (streaming_) return;  // rows and progress follow the PPO batches (OnBatchBoundary)
+  if (streaming_) {  // rows and progress follow the PPO batches (OnBatchBoundary)
+    if (!ep.failed) tally_.lengths[episode] = steps;  // for the last 100 of a resumed run
+    return;
+  }
   tally_.CountInBatch(episode, ep.failed, steps);
   const double elapsed = wall_.Seconds() - eval_curve_.PausedS();
   if (tally_.BatchDone(experiment_.train.episodes_per_batch, episode_count_)) {
@@ -239,6 +243,21 @@ void TrainingRun::OnBatchBoundary(int k) {
   metrics_.AppendStreamedRow(tally_, k, batch_steps_, wall_.Seconds());
   tally_.metrics_rows = k;
   Progress(k);
+  // Nothing of the next batch has acted yet: the learner updates with these steps first.
+  boundary_ = k;
+  boundary_ledger_ = Ledger();
+  const auto iterations = static_cast<uint64_t>(experiment_.learner.ppo_iterations);
+  const auto update = static_cast<uint64_t>(k);
+  if (checkpoints_ && checkpoint_every_ > 0 && update % checkpoint_every_ == 0 &&
+      update < iterations && !stop_ && !watch_.Lost()) {
+    try {
+      checkpoints_->Write(boundary_ledger_, tally_.episodes_done, 15.0, update);
+    } catch (const std::exception& e) {  // the run goes on; the next one may succeed
+      checkpoints_->CountFailure();
+      core::Logger("coordinator")
+          ->warn("periodic checkpoint after update {} not written: {}", k, e.what());
+    }
+  }
 }
 
 void TrainingRun::Progress(long done) {
@@ -303,12 +322,18 @@ void TrainingRun::WaitForReceipt() {
   }
 }
 
-// After SIGINT/SIGTERM too (for WFNN), if the learner answers, so that nothing committed is lost.
+// After SIGINT/SIGTERM too, if the learner answers, so that nothing committed is lost: a
+// streaming run's is the learner right after the newest batch boundary, with the ledger taken
+// there (the steps since were not learned from).
 std::string TrainingRun::FinalCheckpoint(ReportBuilder& report) {
-  if (stop_ && streaming_) return "";
+  if (stop_ && streaming_ && boundary_ == 0) return "";  // no update to keep
   std::string checkpoint;
   try {
-    const msg::CheckpointReply reply = WriteCheckpoint(stop_ ? 3.0 : 15.0);
+    const msg::CheckpointReply reply =
+        stop_ && streaming_
+            ? checkpoints_->Write(boundary_ledger_, tally_.episodes_done, 3.0,
+                                  static_cast<uint64_t>(boundary_))
+            : WriteCheckpoint(stop_ ? 3.0 : 15.0);
     checkpoint = reply.path();
     report.AddCheckpoint(reply);
   } catch (const std::exception& e) {

@@ -76,6 +76,7 @@ coord::RunLedger TrainingTally::ToLedger(const Experiment& experiment, int episo
   l.env_steps = env_steps;
   l.transitions_published = published_before + published;
   l.metrics_rows = metrics_rows;
+  l.streamed_steps = streamed_steps;
   l.batch_reward = batch_reward;
   l.batch_episodes = batch_episodes;
   l.train_s = train_s_before + train_s;
@@ -98,6 +99,7 @@ TrainingTally TrainingTally::FromLedger(const coord::RunLedger& ledger,
   t.published_before = ledger.transitions_published;
   t.committed_before = t.returns.size();
   t.metrics_rows = ledger.metrics_rows;
+  t.streamed_steps = ledger.streamed_steps;
   t.batch_reward = ledger.batch_reward;
   t.batch_episodes = ledger.batch_episodes;
   t.train_s_before = ledger.train_s;

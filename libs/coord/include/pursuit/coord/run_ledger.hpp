@@ -5,7 +5,7 @@
 //
 //   {"format": 1, "experiment", "seed", "behaviour", "episodes_planned", "episodes_done",
 //    "episodes_committed", "next_episode_id", "episodes": [[id, return, length], ...],
-//    "failed": [id, ...], "env_steps", "transitions_published", "metrics_rows",
+//    "failed": [id, ...], "env_steps", "transitions_published", "metrics_rows", "streamed_steps",
 //    "batch_reward", "batch_episodes", "train_s", "resumed": [...], "wall_time_unix"}
 
 #include <nlohmann/json.hpp>
@@ -30,6 +30,9 @@ struct RunLedger {
   uint64_t env_steps = 0;
   uint64_t transitions_published = 0;
   int metrics_rows = 0;                  // metrics.csv rows written
+  // Steps streamed to an on-policy learner (PPO) up to the batch boundary of the checkpoint:
+  // metrics_rows batches of them.
+  uint64_t streamed_steps = 0;
   double batch_reward = 0.0;             // of the batch in progress
   int batch_episodes = 0;
   double train_s = 0.0;

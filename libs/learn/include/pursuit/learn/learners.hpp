@@ -29,8 +29,9 @@ struct LearnerTraits {
   // Learns on-policy: its experience is streamed step by step and each batch is exactly the
   // steps one policy version acted (PPO).
   bool on_policy = false;
-  // Replays pooled experience off-policy and checkpoints mid-run: train.sync_replay, eval.every,
-  // --resume and runs that continue after the learner is lost (WFNN).
+  // Replays pooled experience off-policy, so experience may wait for a batch's end and a
+  // checkpoint may be evaluated mid-run: train.sync_replay, eval.every (WFNN). Every learner
+  // checkpoints and resumes (--resume, and runs that continue after the learner is lost).
   bool replays = false;
   // The learner a learner service hosts, trained with `configs` (already fitted to the
   // experiment's training scenario when the service was started with one).

@@ -30,9 +30,11 @@ class CheckpointClient {
   // Restores `point`'s checkpoint in the learner (its weight versions continue above
   // `version_floor`); returns report.json's "resumed" entry for it.
   nlohmann::json Restore(const ResumePoint& point, unsigned version_floor);
-  // Writes a checkpoint holding `ledger`, taken after `episodes_done` episodes.
+  // Writes a checkpoint holding `ledger`, taken after `episodes_done` episodes. `at_update`
+  // (on-policy learners): the learner as it was right after that update, the batch boundary at
+  // which the ledger was taken (0: once its last update is done).
   msg::CheckpointReply Write(const nlohmann::json& ledger, uint64_t episodes_done,
-                             double wait_for_service_s);
+                             double wait_for_service_s, uint64_t at_update = 0);
   void Barrier();
   // A checkpoint that was due and not written (the run went on).
   void CountFailure() { ++failures_; }

@@ -21,7 +21,8 @@ class MetricsLog {
 
   // Keeps metrics.csv's first `rows` rows (those after checkpoint `seq` move to
   // metrics-discarded.csv: their episodes run again) and reads them back as the curve.
-  void Resume(size_t rows, uint64_t seq);
+  // `episodes_done`: what the checkpoint counted (a streaming row counts the episodes since).
+  void Resume(size_t rows, uint64_t seq, uint64_t episodes_done);
   // The row of the batch just done (tally.BatchDone); `train_elapsed_s`: this session's
   // training seconds so far.
   void AppendBatchRow(const TrainingTally& tally, double train_elapsed_s);

@@ -61,7 +61,8 @@ class TrainingRun {
   void OnEpisode(coord::CompletedEpisode&& ep);
   void OnTransitions(std::vector<coord::Transition>&& ready);
   // Streaming runs: the streamed steps reached k batches, so the learner updates for the k-th
-  // time; its metrics.csv row is written here.
+  // time; its metrics.csv row is written here, the ledger of this boundary kept, and every
+  // train.checkpoint_every updates a checkpoint of the learner right after update k written.
   void OnBatchBoundary(int k);
   void Progress(long done);
   // --- checkpoints
@@ -108,6 +109,10 @@ class TrainingRun {
   MetricsLog metrics_;
   EvalCurve eval_curve_;
   std::vector<coord::EpisodeSpec> specs_;
+  // Streaming runs: the newest batch boundary and the ledger taken there (what a checkpoint of
+  // the learner right after that update holds; written at SIGINT/SIGTERM).
+  int boundary_ = 0;
+  nlohmann::json boundary_ledger_;
 };
 
 }  // namespace pursuit::services
