@@ -19,7 +19,8 @@ struct TrainSection {
   int episodes = 16;
   int episodes_per_batch = 4;     // one metrics.csv row per batch
   // A learning behaviour's checkpoint (with the coordinator's ledger) every this many committed
-  // episodes, and one at the end (also on SIGINT/SIGTERM); 0: only the one at the end.
+  // episodes (on-policy learners: updates, at the batch boundary), and one at the end (also on
+  // SIGINT/SIGTERM); 0: only the one at the end.
   int checkpoint_every = 20;
   // true (wfnn runs): the episodes of a batch all act with the same weights, and the learner
   // replays between batches: the run holds a batch's experience until the batch is done,
