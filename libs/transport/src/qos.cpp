@@ -11,6 +11,13 @@ eprosima::fastrtps::Duration_t Seconds(double s) {
 }
 
 template <typename Qos>
+void Limit(Qos& qos, int instances, int per_instance) {
+  qos.resource_limits().max_instances = instances;
+  qos.resource_limits().max_samples_per_instance = per_instance;
+  qos.resource_limits().max_samples = instances * per_instance;
+}
+
+template <typename Qos>
 void Apply(Purpose purpose, Qos& qos) {
   qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
@@ -19,7 +26,8 @@ void Apply(Purpose purpose, Qos& qos) {
     case Purpose::kControl:
       // Lock-step envs have one sample per topic in flight; the depth covers repairs of samples
       // lost under load (a reader asks for them after the next heartbeat, see WriterQos).
-      qos.history().depth = 32;
+      qos.history().depth = kControlDepth;
+      Limit(qos, kMaxEnvsPerDomain, kControlDepth);
       break;
     case Purpose::kExperience:
       qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
@@ -30,6 +38,7 @@ void Apply(Purpose purpose, Qos& qos) {
     case Purpose::kLatched:
       qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
       qos.history().depth = 1;
+      Limit(qos, kMaxClientsPerService, 1);
       break;
     case Purpose::kHeartbeat:
       // Volatile: a latched "running" of a process killed with SIGKILL was replayed to every
@@ -37,6 +46,7 @@ void Apply(Purpose purpose, Qos& qos) {
       // dead learner as live. Heartbeats come every kHeartbeatPeriodS, so a late joiner waits
       // no longer than that.
       qos.history().depth = 1;
+      Limit(qos, kMaxServicesPerDomain, 1);
       qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
       qos.liveliness().lease_duration = Seconds(kLivelinessLeaseS);
       qos.liveliness().announcement_period = Seconds(kLivelinessLeaseS / 4.0);
@@ -44,6 +54,7 @@ void Apply(Purpose purpose, Qos& qos) {
       break;
     case Purpose::kRequest:
       qos.history().depth = 32;
+      Limit(qos, kMaxClientsPerService, 32);
       break;
   }
 }

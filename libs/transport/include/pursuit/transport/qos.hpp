@@ -17,6 +17,14 @@ enum class Purpose {
 eprosima::fastdds::dds::DataWriterQos WriterQos(Purpose purpose);
 eprosima::fastdds::dds::DataReaderQos ReaderQos(Purpose purpose);
 
+// Resource limits, set on purpose: Fast DDS's defaults allow 10 instances (keys) per topic, so
+// the 11th env's control samples (keyed by env id) and the 11th service's heartbeats (keyed by
+// service id) were rejected, and their episodes stalled until their leases ran out.
+inline constexpr int kMaxEnvsPerDomain = 512;      // instances of each control topic
+inline constexpr int kMaxServicesPerDomain = 256;  // instances of the status topic
+inline constexpr int kMaxClientsPerService = 64;   // instances of a request or latched topic
+inline constexpr int kControlDepth = 32;           // samples kept per env and control topic
+
 // Liveliness lease and status period of heartbeats, in seconds. A peer that misses its lease is
 // considered gone.
 inline constexpr double kHeartbeatPeriodS = 0.25;
