@@ -1,3 +1,4 @@
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 
@@ -10,6 +11,7 @@
 #include "pursuit/services/child_process.hpp"
 #include "pursuit/services/coordinator.hpp"
 #include "pursuit/services/experiment.hpp"
+#include "pursuit/services/main_support.hpp"
 #include "pursuit/services/report.hpp"
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/robots/policies.hpp"
@@ -62,6 +64,11 @@ int RunEval(EvalArgs& args) {
     }
     std::filesystem::create_directories(std::filesystem::path(out).parent_path());
     const int domain = args.attach || args.domain_given ? args.flags.domain : PrivateDomain();
+    std::atomic<bool> stop{false};
+    services::HandleStopSignals([&] {
+      std::fprintf(stderr, "\npursuit eval: stopping\n");
+      stop = true;
+    });
     services::CleanStaleSharedMemoryAtStart();
     std::vector<services::ChildProcess> children;
     if (!args.attach) {
@@ -72,14 +79,21 @@ int RunEval(EvalArgs& args) {
       children = services::StartLocalServices(local, domain, out + ".logs", args.flags.log_level);
     }
     transport::Participant participant({domain, "pursuit-eval"});
-    {
-      services::PeerDirectory peers(participant);
-      services::WaitForServices(peers, {"simulator", "perception", "evaluator"}, 30.0);
+    nlohmann::json result;
+    try {
+      {
+        services::PeerDirectory peers(participant);
+        services::WaitForServices(peers, {"simulator", "perception", "evaluator"}, 30.0, &stop);
+      }
+      result = services::RequestEvaluation(
+          participant, services::MakeServiceId("eval-client"), args.policy, args.scenario,
+          overrides, static_cast<uint32_t>(args.episodes), static_cast<uint32_t>(args.repeats),
+          args.seed, 3600.0, [&stop] { return stop.load(); });
+    } catch (const services::Interrupted& e) {
+      std::fprintf(stderr, "pursuit eval: %s; nothing stored\n", e.what());
+      for (auto& c : children) c.Stop();
+      return 130;
     }
-    nlohmann::json result = services::RequestEvaluation(
-        participant, services::MakeServiceId("eval-client"), args.policy, args.scenario, overrides,
-        static_cast<uint32_t>(args.episodes), static_cast<uint32_t>(args.repeats), args.seed,
-        3600.0);
     core::WriteFileAtomic(out, result.dump(2) + "\n");
     std::vector<std::string> pictures;
     if (result.contains("trace") && !result["trace"].is_null()) {

@@ -199,8 +199,15 @@ int RunTrain(TrainArgs& args) {
     if (local_services) {
       options.restarted_services = [&local_services] { return local_services->Restarts(); };
     }
-    const nlohmann::json report = RunSurvivingLearnerLoss(participant, experiment, run, options,
-                                                          stop, args.attach || args.restart_failed);
+    nlohmann::json report;
+    try {
+      report = RunSurvivingLearnerLoss(participant, experiment, run, options, stop,
+                                       args.attach || args.restart_failed);
+    } catch (const services::Interrupted& e) {  // before any episode: nothing to report
+      std::fprintf(stderr, "pursuit train: %s; nothing was trained\n", e.what());
+      if (local_services) local_services->StopAll();
+      return 130;
+    }
     PrintSummary(report, out);
     if (local_services) local_services->StopAll();
     return stop ? 130 : 0;

@@ -18,10 +18,11 @@
 namespace pursuit::services {
 
 void WaitForServices(const PeerDirectory& peers, const std::vector<std::string>& kinds,
-                     double timeout_s) {
+                     double timeout_s, const std::atomic<bool>* stop) {
   const double until = core::MonotonicSeconds() + timeout_s;
   std::vector<std::string> missing;
   do {
+    if (stop != nullptr && *stop) throw Interrupted("stopped while waiting for the services");
     missing.clear();
     for (const auto& k : kinds) {
       if (peers.Live(k).empty()) missing.push_back(k);
@@ -75,11 +76,16 @@ ResumePoint LoadResumePoint(const std::string& run_dir) {
 nlohmann::json RequestEvaluation(transport::Participant& participant, const std::string& client_id,
                                  const std::string& policy, const std::string& scenario,
                                  const std::string& scenario_yaml, uint32_t episodes,
-                                 uint32_t repeats, uint64_t seed, double timeout_s) {
+                                 uint32_t repeats, uint64_t seed, double timeout_s,
+                                 const std::function<bool()>& give_up) {
   transport::Requester<msg::EvalRequestPubSubType, msg::EvalReportPubSubType> requester(
       participant, topics::kEvalService, client_id);
-  if (!requester.WaitForService(std::chrono::seconds(15))) {
-    throw std::runtime_error("no evaluator answers on the domain");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+  while (!requester.WaitForService(std::chrono::milliseconds(100))) {
+    if (give_up && give_up()) throw Interrupted("stopped before the evaluator answered");
+    if (std::chrono::steady_clock::now() >= until) {
+      throw std::runtime_error("no evaluator answers on the domain");
+    }
   }
   msg::EvalRequest request;
   request.policy(policy);
@@ -89,7 +95,10 @@ nlohmann::json RequestEvaluation(transport::Participant& participant, const std:
   request.repeats(repeats);
   request.seed(seed);
   const auto reply = requester.Call(
-      request, std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000.0)));
+      request, std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000.0)), give_up);
+  if (!reply && give_up && give_up()) {
+    throw Interrupted("stopped while evaluating " + policy + " on " + scenario);
+  }
   if (!reply) {
     throw std::runtime_error("the evaluator did not answer within " +
                              std::to_string(static_cast<int>(timeout_s)) + " s");

@@ -114,11 +114,17 @@ void ReportBuilder::Evaluate(transport::Participant& participant, const std::str
       // The trained behaviour is evaluated from its checkpoint, frozen.
       const std::string spec =
           policy == experiment_.train.behaviour && !checkpoint.empty() ? checkpoint : policy;
-      nlohmann::json result = RequestEvaluation(
-          participant, client_id, spec, scenario, ScenarioOverrides(experiment_, scenario),
-          static_cast<uint32_t>(experiment_.eval.episodes),
-          static_cast<uint32_t>(experiment_.eval.repeats), core::Mix64(experiment_.seed + 1),
-          3600.0);
+      nlohmann::json result;
+      try {
+        result = RequestEvaluation(
+            participant, client_id, spec, scenario, ScenarioOverrides(experiment_, scenario),
+            static_cast<uint32_t>(experiment_.eval.episodes),
+            static_cast<uint32_t>(experiment_.eval.repeats), core::Mix64(experiment_.seed + 1),
+            3600.0, [&stop] { return stop.load(); });
+      } catch (const Interrupted&) {  // what was evaluated before stays in the report
+        interrupted_at_ = policy + " on " + scenario;
+        break;
+      }
       result["policy"] = policy;
       eval_by_policy_[policy][scenario] = result;
       if (policy == experiment_.eval.policies.front()) {
@@ -129,6 +135,11 @@ void ReportBuilder::Evaluate(transport::Participant& participant, const std::str
     }
   }
   report_["eval"] = eval;
+}
+
+void ReportBuilder::SetInterrupted(const std::string& phase) {
+  report_["interrupted"] = {{"phase", phase}};
+  if (!interrupted_at_.empty()) report_["interrupted"]["evaluating"] = interrupted_at_;
 }
 
 nlohmann::json ReportBuilder::Write(

@@ -72,6 +72,7 @@ nlohmann::json TrainingRun::Run() {
   if (options_.resume) LoadLedger();
   specs_ = PlanEpisodes();
   watch_.Start();
+  EnterPhase("training");
   Train();
   const double train_s = wall_.Seconds() - eval_curve_.PausedS();
   ThrowIfLearnerLost();
@@ -89,7 +90,7 @@ nlohmann::json TrainingRun::Run() {
 void TrainingRun::WaitForPeers() {
   std::vector<std::string> needed{"simulator", "perception", "learner"};
   if (!experiment_.eval.scenarios.empty()) needed.push_back("evaluator");
-  WaitForServices(peers_, needed, experiment_.services.wait_for_services_s);
+  WaitForServices(peers_, needed, experiment_.services.wait_for_services_s, &stop_);
   watch_.Enrol();
   publisher_.WaitForReaders(watch_.Count(), 10.0);
   core::Logger("coordinator")
@@ -352,15 +353,24 @@ std::string TrainingRun::FinalCheckpoint(ReportBuilder& report) {
   return checkpoint;
 }
 
+void TrainingRun::EnterPhase(const std::string& phase) {
+  if (stop_ && stopped_in_.empty()) stopped_in_ = phase_;
+  phase_ = phase;
+}
+
 nlohmann::json TrainingRun::Report(double train_s) {
   ReportBuilder report(experiment_, streaming_);
   report.AddTraining(tally_, train_s, publisher_.Published(), watch_, runner_->Counters());
+  EnterPhase("last checkpoint");
   const std::string checkpoint = learning_ ? FinalCheckpoint(report) : "";
   if (eval_every_ > 0) report.AddEvalCurve(eval_curve_.Json());
   if (sync_replay_) report.AddSyncReplay(checkpoints_.get());
   if (learning_) report.AddCheckpoints(*checkpoints_, run_.File("checkpoints"));
   if (options_.resume) report.AddResume(resumed_, tally_, runner_->Counters());
+  EnterPhase("final evaluation");
   report.Evaluate(participant_, id_ + "-eval", checkpoint, stop_);
+  EnterPhase("report");
+  if (!stopped_in_.empty()) report.SetInterrupted(stopped_in_);
   return report.Write(run_, wall_.Seconds(), options_.restarted_services, metrics_.Curve());
 }
 

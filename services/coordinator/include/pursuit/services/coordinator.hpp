@@ -74,14 +74,23 @@ nlohmann::json RunTraining(transport::Participant& participant, const Experiment
                            coord::RunDirectory& run, const CoordinatorOptions& options,
                            const std::atomic<bool>& stop);
 
-// Sends one evaluation request and waits for the answer; throws with the evaluator's error.
+// Thrown when a wait was given up because the command is stopping (SIGINT/SIGTERM).
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Sends one evaluation request and waits for the answer; throws with the evaluator's error, or
+// Interrupted as soon as `give_up` says so (checked every 100 ms).
 nlohmann::json RequestEvaluation(transport::Participant& participant, const std::string& client_id,
                                  const std::string& policy, const std::string& scenario,
                                  const std::string& scenario_yaml, uint32_t episodes,
-                                 uint32_t repeats, uint64_t seed, double timeout_s);
+                                 uint32_t repeats, uint64_t seed, double timeout_s,
+                                 const std::function<bool()>& give_up = {});
 
 // Waits until the domain has at least one live service of each kind; throws naming the missing.
+// Throws Interrupted as soon as `stop` (when given) is set.
 void WaitForServices(const class PeerDirectory& peers, const std::vector<std::string>& kinds,
-                     double timeout_s);
+                     double timeout_s, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace pursuit::services

@@ -43,9 +43,13 @@ class ReportBuilder {
   // This session's resume (`resumed`, CheckpointClient::Restore's) and every resume of the run.
   void AddResume(nlohmann::json resumed, const TrainingTally& tally,
                  const RunnerCounters& counters);
-  // The eval section; `checkpoint`: the trained behaviour's last one (empty: none).
+  // The eval section; `checkpoint`: the trained behaviour's last one (empty: none). A stop ends
+  // it at once; the evaluations done before stay.
   void Evaluate(transport::Participant& participant, const std::string& client_id,
                 const std::string& checkpoint, const std::atomic<bool>& stop);
+  // The run was stopped (SIGINT/SIGTERM) in `phase` (start-up, training, last checkpoint, final
+  // evaluation): report.json's "interrupted" says so, and where an evaluation was cut short.
+  void SetInterrupted(const std::string& phase);
   // Writes report.json and the human report; returns report.json's content.
   nlohmann::json Write(coord::RunDirectory& run, double wall_s,
                        const std::function<std::vector<std::string>()>& restarted_services,
@@ -60,6 +64,7 @@ class ReportBuilder {
   const bool streaming_;
   nlohmann::json report_;
   nlohmann::json eval_by_policy_ = nlohmann::json::object();
+  std::string interrupted_at_;  // the evaluation a stop cut short
 };
 
 }  // namespace pursuit::services

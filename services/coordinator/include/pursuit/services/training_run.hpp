@@ -113,6 +113,10 @@ class TrainingRun {
   // the learner right after that update holds; written at SIGINT/SIGTERM).
   int boundary_ = 0;
   nlohmann::json boundary_ledger_;
+  // Where the run is, and where a stop (SIGINT/SIGTERM) was first seen, for report.json.
+  std::string phase_ = "start-up";
+  std::string stopped_in_;
+  void EnterPhase(const std::string& phase);
 };
 
 }  // namespace pursuit::services
