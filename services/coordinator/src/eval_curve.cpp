@@ -9,11 +9,13 @@
 namespace pursuit::services {
 
 EvalCurve::EvalCurve(transport::Participant& participant, std::string client_id,
-                     const Experiment& experiment, const core::Stopwatch& wall)
+                     const Experiment& experiment, const core::Stopwatch& wall,
+                     const std::atomic<bool>& stop)
     : participant_(participant),
       client_id_(std::move(client_id)),
       experiment_(experiment),
-      wall_(wall) {}
+      wall_(wall),
+      stop_(stop) {}
 
 void EvalCurve::EvaluateAt(const std::string& checkpoint_path, const TrainingTally& tally) {
   auto log = core::Logger("coordinator");
@@ -31,7 +33,7 @@ void EvalCurve::EvaluateAt(const std::string& checkpoint_path, const TrainingTal
     nlohmann::json result = RequestEvaluation(
         participant_, client_id_, checkpoint_path, scenario,
         ScenarioOverrides(experiment_, scenario), static_cast<uint32_t>(experiment_.eval.episodes),
-        1, core::Mix64(experiment_.seed + 1), 600.0);
+        1, core::Mix64(experiment_.seed + 1), 600.0, [this] { return stop_.load(); });
     result.erase("trace");
     point["result"] = result;
     log->info("evaluation after {} episodes ({} steps): {}", episodes, env_steps,

@@ -55,7 +55,7 @@ TrainingRun::TrainingRun(transport::Participant& participant, const Experiment& 
       bar_(streaming_ ? "train (ppo iterations)" : "train",
            streaming_ ? experiment.learner.ppo_iterations : episode_count_),
       metrics_(run, streaming_),
-      eval_curve_(participant, id_ + "-curve", experiment, wall_) {}
+      eval_curve_(participant, id_ + "-curve", experiment, wall_, stop) {}
 
 nlohmann::json TrainingRun::Run() {
   WaitForPeers();

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -18,9 +19,10 @@ namespace pursuit::services {
 
 class EvalCurve {
  public:
-  // `wall`: the run's clock.
+  // `wall`: the run's clock; `stop`: a set flag cuts an evaluation short (SIGINT/SIGTERM).
   EvalCurve(transport::Participant& participant, std::string client_id,
-            const Experiment& experiment, const core::Stopwatch& wall);
+            const Experiment& experiment, const core::Stopwatch& wall,
+            const std::atomic<bool>& stop);
 
   // Evaluates `checkpoint_path` at the point `tally` has reached. A failed evaluation is logged
   // and recorded in its point; the run goes on.
@@ -35,6 +37,7 @@ class EvalCurve {
   const std::string client_id_;
   const Experiment& experiment_;
   const core::Stopwatch& wall_;
+  const std::atomic<bool>& stop_;
   nlohmann::json points_ = nlohmann::json::array();
   double paused_s_ = 0.0;
 };
