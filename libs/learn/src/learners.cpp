@@ -94,7 +94,12 @@ std::unique_ptr<Policy> MakeLearner(const std::string& name, const LearnerSpec& 
   LearnerConfigs configs;  // the defaults, fitted to the spec
   const std::string why = FitLearners(configs, spec, name);
   if (!why.empty()) throw core::UsageError(why);
-  return FindLearner(name)->make(configs);
+  const LearnerTraits& learner = *FindLearner(name);
+  if (!learner.make) {
+    throw core::UsageError("learner '" + name + "' cannot be evaluated untrained; give one of its "
+                           "checkpoint files");
+  }
+  return learner.make(configs);
 }
 
 std::unique_ptr<Policy> LoadLearnerCheckpoint(const std::string& path, int observation_size,

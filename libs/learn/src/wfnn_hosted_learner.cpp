@@ -11,6 +11,7 @@
 
 #include "hosted_learners.hpp"
 #include "pursuit/core/errors.hpp"
+#include "pursuit/learn/checkpoint_codec.hpp"
 #include "pursuit/learn/wfnn.hpp"
 
 namespace pursuit::learn {
@@ -100,8 +101,8 @@ class WfnnHostedLearner final : public HostedLearner {
     try {
       restored = WfnnLearner::Deserialize(bytes);
       restored->CheckCompatible(config_.state_size, config_.action_size);
-    } catch (const std::invalid_argument& e) {
-      throw core::UsageError(e.what());
+    } catch (const std::invalid_argument& e) {  // from the parts it is made of
+      throw CheckpointFormatError(e.what());
     }
     // What was restored, byte for byte, before it acts or learns.
     LearnerState state{restored->Serialize(), restored->UpdateCount(), restored->ReplaySize(), 0};

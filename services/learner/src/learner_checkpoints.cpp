@@ -159,9 +159,7 @@ msg::CheckpointReply LearnerService::RestoreCheckpoint(const msg::CheckpointRequ
     transitions_ = 0;
     hosted.held.clear();  // rows of the episodes of before; they run again
     hosted.held_count = 0;
-  } catch (const std::invalid_argument& e) {
-    throw core::UsageError("checkpoint " + file + ": " + e.what());
-  } catch (const core::UsageError& e) {
+  } catch (const core::UsageError& e) {  // CheckpointFormatError, or of another algorithm
     throw core::UsageError("checkpoint " + file + ": " + e.what());
   }
   msg::CheckpointReply reply;

@@ -1,17 +1,11 @@
 #include "pursuit/services/learner_service.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdlib>
-#include <filesystem>
-#include <functional>
 #include <thread>
 
-#include "pursuit/core/checkpoint_store.hpp"
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
-#include "pursuit/core/sha256.hpp"
 #include "pursuit/learn/learners.hpp"
 #include "pursuit/robots/policies.hpp"
 #include "pursuit/robots/registry.hpp"
