@@ -23,6 +23,7 @@
 # --- common -----------------------------------------------------------------------------------
 add_library(pursuit_services_common STATIC
   common/src/child_process.cpp
+  common/src/action_batches.cpp
   common/src/convert.cpp
   common/src/episode_runner.cpp
   common/src/experiment.cpp

@@ -1,4 +1,4 @@
-// pursuit-perception: SensorFrame -> Observation by template tracking (OpenCV).
+// pursuit-perception: SensorBatch -> ObservationBatch by template tracking (OpenCV).
 #include "pursuit/services/main_support.hpp"
 #include "pursuit/services/perception_service.hpp"
 

@@ -1,4 +1,4 @@
-// pursuit-simulator: ODE worlds serving SensorFrame/Reward for Action, `--slots` envs at once.
+// pursuit-simulator: ODE worlds, `--slots` envs at once: one SensorBatch per step for ActionBatches.
 #include "pursuit/services/main_support.hpp"
 #include "pursuit/services/simulator_service.hpp"
 

@@ -1,5 +1,5 @@
 // Head-env throughput in-process versus through the five-service pipeline, same controller,
-// same episodes; and control-step latency (SensorFrame published -> Action received at the
+// same episodes; and control-step latency (SensorBatch published -> ActionBatch received at the
 // simulator) p50/p99.
 //
 //   build/bin/pursuit_head_pipeline_bench [--episodes 16] [--simulators 2] [--slots 2]
@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
   std::printf("in-process (1 thread):  %8.0f steps/s\n", in_process);
   std::printf("pipeline (5 services):  %8.0f steps/s  (%.2fx in-process)\n", pipe.steps_per_s,
               pipe.steps_per_s / in_process);
-  std::printf("control-step latency:   p50 %.0f us, p99 %.0f us (SensorFrame -> Action)\n",
+  std::printf("control-step latency:   p50 %.0f us, p99 %.0f us (SensorBatch -> ActionBatch)\n",
               pipe.p50_us, pipe.p99_us);
   return 0;
 }

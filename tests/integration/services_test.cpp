@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <mutex>
 #include <thread>
 
 #include "pursuit/core/clock.hpp"
@@ -16,6 +18,7 @@
 #include "pursuit/services/perception_service.hpp"
 #include "pursuit/services/simulator_service.hpp"
 #include "pursuit/services/topics.hpp"
+#include "pursuit/transport/routed_writers.hpp"
 #include "hosted_service.hpp"
 #include "test_support.hpp"
 
@@ -31,23 +34,27 @@ class BadActor {
  public:
   BadActor(transport::Participant& p, std::vector<float> values)
       : values_(std::move(values)),
-        writer_(p, topics::kAction, transport::Purpose::kControl),
-        reader_(p, topics::kObservation, transport::Purpose::kControl,
-                [this](msg::Observation&& o) {
-                  if (o.actor() != "bad-actor" || o.terminal()) return;
-                  msg::Action a;
-                  a.env_id(o.env_id());
-                  a.episode_id(o.episode_id());
-                  a.attempt(o.attempt());
-                  a.step(o.step());
-                  a.values(values_);
-                  writer_.Write(a);
+        writers_(p, topics::kActionBatchPrefix),
+        reader_(p, topics::ObservationTopic("bad-actor"), transport::Purpose::kRouted,
+                [this](msg::ObservationBatch&& b) {
+                  msg::ActionBatch answer;
+                  answer.simulator_id(b.simulator_id());
+                  for (const auto& o : b.rows()) {
+                    if (o.terminal()) continue;
+                    msg::ActionRow& a = answer.rows().emplace_back();
+                    a.env_id(o.env_id());
+                    a.episode_id(o.episode_id());
+                    a.attempt(o.attempt());
+                    a.step(o.step());
+                    a.values(values_);
+                  }
+                  if (!answer.rows().empty()) writers_.Write(b.simulator_id(), answer);
                 }) {}
 
  private:
   std::vector<float> values_;
-  transport::Writer<msg::ActionPubSubType> writer_;
-  transport::Reader<msg::ObservationPubSubType> reader_;
+  transport::RoutedWriters<msg::ActionBatchPubSubType> writers_;
+  transport::Reader<msg::ObservationBatchPubSubType> reader_;
 };
 
 // The waits below are generous because they only bound a failure: under the sanitizers, beside
@@ -111,54 +118,83 @@ TEST(Services, InvalidActionsAreRejectedCountedAndTheSimulatorKeepsRunning) {
   EXPECT_EQ(done[0].transitions.size(), 15U);  // 1 s at 15 Hz
 }
 
-TEST(Services, OversizeAndMalformedFramesAreRefused) {
+TEST(Services, OversizeAndMalformedFramesAreRefusedAndEndTheirEpisodeWithTheReason) {
   transport::Participant p({152, "frames-test"});
   PeerDirectory peers(p);
   Hosted perception(std::make_unique<PerceptionService>(p, PerceptionOptions{}));
-  std::atomic<int> observations{0};
-  transport::Reader<msg::ObservationPubSubType> obs(
-      p, topics::kObservation, transport::Purpose::kControl,
-      [&](msg::Observation&&) { ++observations; });
-  transport::Writer<msg::SensorFramePubSubType> frames(p, topics::kSensorFrame,
-                                                       transport::Purpose::kControl);
+  std::mutex mutex;
+  std::map<uint32_t, msg::ObservationRow> rows;  // by env id
+  transport::Reader<msg::ObservationBatchPubSubType> obs(
+      p, topics::ObservationTopic("frames-test"), transport::Purpose::kRouted,
+      [&](msg::ObservationBatch&& b) {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (auto& r : b.rows()) rows[r.env_id()] = std::move(r);
+      });
+  transport::Writer<msg::SensorBatchPubSubType> frames(p, topics::kSensorBatch,
+                                                       transport::Purpose::kBatch);
   WaitForServices(peers, {"perception"}, 10.0);
   while (frames.MatchedReaders() < 1) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 
-  msg::SensorFrame oversize;
-  oversize.env_id(9);
+  msg::SensorBatch batch;
+  batch.simulator_id("sim-frames-test");
+  msg::SensorRow oversize;
+  oversize.env_id(1);
+  oversize.actor("frames-test");
   oversize.robot("head");
+  oversize.has_frame(true);
   oversize.encoding("mono8");
   oversize.width(5000);
   oversize.height(2);
   oversize.data(std::vector<uint8_t>(10000, 0));
   oversize.proprioception({0.0, 0.0});
-  frames.Write(oversize);
-  msg::SensorFrame short_data = oversize;
+  msg::SensorRow short_data = oversize;
+  short_data.env_id(2);
   short_data.width(160);
   short_data.height(120);
   short_data.data(std::vector<uint8_t>(100, 0));
-  frames.Write(short_data);
-  msg::SensorFrame wrong_encoding = short_data;
+  msg::SensorRow wrong_encoding = short_data;
+  wrong_encoding.env_id(3);
   wrong_encoding.encoding("rgb8");
   wrong_encoding.data(std::vector<uint8_t>(160 * 120, 0));
-  frames.Write(wrong_encoding);
-  msg::SensorFrame no_robot = wrong_encoding;
+  msg::SensorRow no_robot = wrong_encoding;
+  no_robot.env_id(4);
   no_robot.encoding("mono8");
   no_robot.robot("");
-  frames.Write(no_robot);
-  msg::SensorFrame unknown_robot = no_robot;
+  msg::SensorRow unknown_robot = no_robot;
+  unknown_robot.env_id(5);
   unknown_robot.robot("submarine");
-  frames.Write(unknown_robot);
+  // A well-formed frame in the same batch still gets its observation.
+  msg::SensorRow good = unknown_robot;
+  good.env_id(6);
+  good.robot("head");
+  batch.rows({oversize, short_data, wrong_encoding, no_robot, unknown_robot, good});
+  frames.Write(batch);
 
   EXPECT_EQ(WaitForCounter(peers, "perception", "refused_frames", 5), 5);
-  EXPECT_EQ(observations.load(), 0);
-
-  // A well-formed frame still gets its observation.
-  msg::SensorFrame good = wrong_encoding;
-  good.encoding("mono8");
-  frames.Write(good);
-  testing::WaitUntil([&] { return observations.load() > 0; }, kPatienceS);
-  EXPECT_EQ(observations.load(), 1);
+  testing::WaitUntil(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return rows.size() == 6;
+      },
+      kPatienceS);
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_EQ(rows.size(), 6U);
+  const std::map<uint32_t, std::string> reasons{{1, "out of range"},
+                                                {2, "expected 19200"},
+                                                {3, "accepted: mono8, bgr8"},
+                                                {4, "robot '' is not known"},
+                                                {5, "robot 'submarine' is not known"}};
+  for (const auto& [env, reason] : reasons) {
+    const msg::ObservationRow& r = rows.at(env);
+    EXPECT_FALSE(r.has_features()) << env;
+    EXPECT_TRUE(r.terminal()) << env;
+    EXPECT_EQ(r.result().status(), kPerceptionRefused) << env;
+    EXPECT_NE(r.result().status_detail().find(reason), std::string::npos)
+        << env << ": " << r.result().status_detail();
+  }
+  EXPECT_TRUE(rows.at(6).has_features());
+  EXPECT_EQ(rows.at(6).result().status(), 0U);
+  EXPECT_FALSE(rows.at(6).features().empty());
 }
 
 TEST(Services, PeersWithAnotherSchemaAreRefused) {

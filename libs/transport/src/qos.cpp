@@ -29,6 +29,17 @@ void Apply(Purpose purpose, Qos& qos) {
       qos.history().depth = kControlDepth;
       Limit(qos, kMaxEnvsPerDomain, kControlDepth);
       break;
+    case Purpose::kBatch:
+      qos.history().depth = kBatchDepth;
+      Limit(qos, 1, kBatchDepth);
+      break;
+    case Purpose::kRouted:
+      // Transient-local over a short history: the only late joiner of a routed topic is a
+      // restarted receiver, which is handed at most kBatchDepth batches it then finds stale.
+      qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      qos.history().depth = kBatchDepth;
+      Limit(qos, 1, kBatchDepth);
+      break;
     case Purpose::kExperience:
       qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
       qos.resource_limits().max_samples = 8192;
@@ -63,7 +74,7 @@ void Apply(Purpose purpose, Qos& qos) {
 dds::DataWriterQos WriterQos(Purpose purpose) {
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
   Apply(purpose, qos);
-  if (purpose == Purpose::kControl) {
+  if (purpose == Purpose::kControl || purpose == Purpose::kBatch || purpose == Purpose::kRouted) {
     // Fast DDS repairs a lost reliable sample only after the writer's next heartbeat (default
     // every 3 s): under load a dropped Observation stalled its episode until the lease expired.
     qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50000000);

@@ -4,54 +4,63 @@
 
 namespace pursuit::services {
 
-void FillSensorFrame(const sim::SensorReading& reading, msg::SensorFrame& frame) {
+void FillSensorRow(const sim::SensorReading& reading, msg::SensorRow& row) {
   const cv::Mat& img = reading.image;
   if (img.type() != CV_8UC1 && img.type() != CV_8UC3) {
-    throw std::invalid_argument("FillSensorFrame: images are 8-bit grey or BGR");
+    throw std::invalid_argument("FillSensorRow: images are 8-bit grey or BGR");
   }
   const int channels = img.channels();
-  frame.width(static_cast<uint16_t>(img.cols));
-  frame.height(static_cast<uint16_t>(img.rows));
-  frame.encoding(channels == 1 ? "mono8" : "bgr8");
-  auto& data = frame.data();
+  row.has_frame(true);
+  row.width(static_cast<uint16_t>(img.cols));
+  row.height(static_cast<uint16_t>(img.rows));
+  row.encoding(channels == 1 ? "mono8" : "bgr8");
+  auto& data = row.data();
   const size_t row_bytes = static_cast<size_t>(img.cols) * static_cast<size_t>(channels);
   data.resize(row_bytes * static_cast<size_t>(img.rows));
   for (int r = 0; r < img.rows; ++r) {
-    const uint8_t* row = img.ptr<uint8_t>(r);
-    std::copy(row, row + row_bytes, data.begin() + static_cast<ptrdiff_t>(r * row_bytes));
+    const uint8_t* line = img.ptr<uint8_t>(r);
+    std::copy(line, line + row_bytes, data.begin() + static_cast<ptrdiff_t>(r * row_bytes));
   }
-  frame.proprioception(reading.proprioception);
-  frame.sim_time_s(reading.time_s);
+  row.proprioception(reading.proprioception);
+  row.sim_time_s(reading.time_s);
 }
 
-std::optional<cv::Mat> FrameImage(const msg::SensorFrame& frame, std::string& error) {
+std::optional<cv::Mat> ImageView(int width, int height, const std::string& encoding,
+                                 const std::vector<uint8_t>& data, std::string& error) {
   int channels = 0;
-  if (frame.encoding() == "mono8") {
+  if (encoding == "mono8") {
     channels = 1;
-  } else if (frame.encoding() == "bgr8") {
+  } else if (encoding == "bgr8") {
     channels = 3;
   } else {
-    error = "encoding '" + frame.encoding() + "' is not supported; accepted: mono8, bgr8";
+    error = "encoding '" + encoding + "' is not supported; accepted: mono8, bgr8";
     return std::nullopt;
   }
-  const int w = frame.width();
-  const int h = frame.height();
-  if (w <= 0 || h <= 0 || w > kMaxFrameSide || h > kMaxFrameSide) {
-    error = "frame size " + std::to_string(w) + "x" + std::to_string(h) +
+  if (width <= 0 || height <= 0 || width > kMaxFrameSide || height > kMaxFrameSide) {
+    error = "frame size " + std::to_string(width) + "x" + std::to_string(height) +
             " is out of range; accepted: 1.." + std::to_string(kMaxFrameSide) + " per side";
     return std::nullopt;
   }
   const size_t expected =
-      static_cast<size_t>(w) * static_cast<size_t>(h) * static_cast<size_t>(channels);
-  if (frame.data().size() != expected) {
-    error = "frame carries " + std::to_string(frame.data().size()) + " bytes, expected " +
-            std::to_string(expected) + " for " + std::to_string(w) + "x" + std::to_string(h) +
-            " " + frame.encoding();
+      static_cast<size_t>(width) * static_cast<size_t>(height) * static_cast<size_t>(channels);
+  if (data.size() != expected) {
+    error = "frame carries " + std::to_string(data.size()) + " bytes, expected " +
+            std::to_string(expected) + " for " + std::to_string(width) + "x" +
+            std::to_string(height) + " " + encoding;
     return std::nullopt;
   }
-  // A view, no copy: the frame outlives the use of the image.
-  return cv::Mat(h, w, channels == 1 ? CV_8UC1 : CV_8UC3,
-                 const_cast<uint8_t*>(frame.data().data()));
+  // A view, no copy: the message outlives the use of the image.
+  return cv::Mat(height, width, channels == 1 ? CV_8UC1 : CV_8UC3,
+                 const_cast<uint8_t*>(data.data()));
+}
+
+std::optional<cv::Mat> FrameImage(const msg::SensorRow& row, std::string& error) {
+  return ImageView(row.width(), row.height(), row.encoding(), row.data(), error);
+}
+
+std::optional<cv::Mat> RecordedImage(const msg::ObservationRow& row, std::string& error) {
+  return ImageView(row.image_width(), row.image_height(), row.image_encoding(), row.image(),
+                   error);
 }
 
 std::vector<msg::NamedValue> ToMsg(const sim::NamedValues& values) {
@@ -73,24 +82,48 @@ coord::NamedValues FromMsg(const std::vector<msg::NamedValue>& values) {
   return out;
 }
 
-coord::StepObservation FromMsg(const msg::Observation& obs) {
-  return coord::StepObservation{obs.features(), obs.visible(), obs.terminal()};
+msg::StepResult ToMsg(uint32_t step, const std::vector<double>& action,
+                      uint32_t policy_version, const sim::StepOutcome& outcome) {
+  msg::StepResult r;
+  r.present(true);
+  r.step(step);
+  r.action(std::vector<float>(action.begin(), action.end()));
+  r.policy_version(policy_version);
+  r.reward(outcome.reward);
+  r.terms(ToMsg(outcome.terms));
+  r.terminated(outcome.terminated);
+  r.truncated(outcome.truncated);
+  r.success(outcome.success);
+  return r;
 }
 
-coord::StepAction FromMsg(const msg::Action& action) {
-  return coord::StepAction{action.values(), action.behaviour()};
+msg::StepResult FailedStep(uint32_t step, uint32_t status, const std::string& detail) {
+  msg::StepResult r;
+  r.present(true);
+  r.step(step);
+  r.status(status);
+  r.status_detail(detail);
+  return r;
 }
 
-coord::StepReward FromMsg(const msg::Reward& reward) {
+coord::StepObservation FromMsg(const msg::ObservationRow& row) {
+  return coord::StepObservation{row.features(), row.visible(), row.terminal()};
+}
+
+coord::StepAction ExecutedAction(const msg::StepResult& result, const std::string& behaviour) {
+  return coord::StepAction{result.action(), behaviour};
+}
+
+coord::StepReward FromMsg(const msg::StepResult& result) {
   coord::StepReward r;
-  r.reward = reward.reward();
-  r.terminated = reward.terminated();
-  r.truncated = reward.truncated();
-  r.success = reward.success();
-  r.status = reward.status();
-  r.status_detail = reward.status_detail();
-  r.terms = FromMsg(reward.terms());
-  r.ground_truth = FromMsg(reward.ground_truth());
+  r.reward = result.reward();
+  r.terminated = result.terminated();
+  r.truncated = result.truncated();
+  r.success = result.success();
+  r.status = result.status();
+  r.status_detail = result.status_detail();
+  r.terms = FromMsg(result.terms());
+  r.ground_truth = FromMsg(result.ground_truth());
   return r;
 }
 
@@ -109,11 +142,9 @@ msg::Transition ToMsg(const coord::Transition& t) {
   return m;
 }
 
-coord::EpisodeKey KeyOf(const msg::Observation& m) { return {m.episode_id(), m.attempt()}; }
-coord::EpisodeKey KeyOf(const msg::Action& m) { return {m.episode_id(), m.attempt()}; }
-coord::EpisodeKey KeyOf(const msg::Reward& m) { return {m.episode_id(), m.attempt()}; }
+coord::EpisodeKey KeyOf(const msg::ObservationRow& m) { return {m.episode_id(), m.attempt()}; }
 
-learn::Matrix ObservationRows(const std::vector<const msg::Observation*>& batch, int size) {
+learn::Matrix ObservationRows(const std::vector<const msg::ObservationRow*>& batch, int size) {
   learn::Matrix input = learn::Matrix::Zero(static_cast<Eigen::Index>(batch.size()), size);
   for (size_t i = 0; i < batch.size(); ++i) {
     const auto& f = batch[i]->features();
@@ -123,16 +154,14 @@ learn::Matrix ObservationRows(const std::vector<const msg::Observation*>& batch,
   return input;
 }
 
-msg::Action MakeAction(const msg::Observation& obs, const learn::Matrix& actions, Eigen::Index row,
-                       const std::string& behaviour, uint32_t policy_version) {
-  msg::Action a;
+msg::ActionRow MakeActionRow(const msg::ObservationRow& obs, const learn::Matrix& actions,
+                             Eigen::Index row, uint32_t policy_version) {
+  msg::ActionRow a;
   a.env_id(obs.env_id());
   a.episode_id(obs.episode_id());
   a.attempt(obs.attempt());
   a.step(obs.step());
-  a.behaviour(behaviour);
   a.policy_version(policy_version);
-  a.frame_publish_ns(obs.frame_publish_ns());
   std::vector<float> values(static_cast<size_t>(actions.cols()));
   for (Eigen::Index j = 0; j < actions.cols(); ++j) {
     values[static_cast<size_t>(j)] = static_cast<float>(actions(row, j));

@@ -21,58 +21,34 @@ EpisodeRunner::EpisodeRunner(transport::Participant& participant, const PeerDire
     : peers_(peers),
       options_(std::move(options)),
       counters_{.max_policy_version = options_.version_floor},
-      participant_(participant),
-      commands_(participant, topics::kEpisodeCommand, Purpose::kControl) {}
-
-struct EpisodeRunner::Readers {
-  transport::Reader<msg::ObservationPubSubType> observations;
-  transport::Reader<msg::ActionPubSubType> actions;
-  transport::Reader<msg::RewardPubSubType> rewards;
-};
+      owner_(NewOwnerId()),
+      commands_(participant, topics::kEpisodeCommand, Purpose::kControl),
+      observations_(participant, topics::ObservationTopic(options_.actor), Purpose::kRouted,
+                    [this](msg::ObservationBatch&& b) {
+                      if (running_) events_.Push(std::move(b));
+                    }) {}
 
 EpisodeRunner::~EpisodeRunner() = default;
 
-void EpisodeRunner::KeepReadersOpen(const RunHooks& hooks) {
-  if (!held_readers_) held_readers_ = OpenReaders(hooks);
+std::string EpisodeRunner::NewOwnerId() {
+  static std::atomic<uint64_t> runners{0};
+  return MakeServiceId("runner", std::to_string(runners++));
 }
 
-void EpisodeRunner::CloseReaders() { held_readers_.reset(); }
-
-namespace {
-constexpr int kWriterMatchGraceMs = 250;
-}  // namespace
-
-std::unique_ptr<EpisodeRunner::Readers> EpisodeRunner::OpenReaders(const RunHooks& hooks) {
-  auto readers = std::unique_ptr<Readers>(new Readers{
-      {participant_, topics::kObservation, Purpose::kControl,
-       [this, &hooks](msg::Observation&& m) {
-         if (!running_ || m.actor() != options_.actor) return;
-         if (hooks.on_observation) hooks.on_observation(m);
-         events_.Push(std::move(m));
-       }},
-      {participant_, topics::kAction, Purpose::kControl,
-       [this](msg::Action&& m) {
-         if (running_) events_.Push(std::move(m));
-       }},
-      {participant_, topics::kReward, Purpose::kControl,
-       [this](msg::Reward&& m) {
-         if (running_) events_.Push(std::move(m));
-       }}});
-  // Samples are volatile: a reader that is not matched yet would miss an episode's first ones.
-  const size_t simulators = peers_.Live("simulator").size();
-  const size_t perceptions = std::max<size_t>(1, peers_.Live("perception").size());
+void EpisodeRunner::WaitForCommandReaders() {
+  // Commands are volatile: a simulator whose reader has not matched the command writer yet
+  // misses the command, and its episode waits out its lease. Simulators and learners read them.
+  const size_t readers = peers_.Live("simulator").size() + peers_.Live("learner").size();
+  if (static_cast<size_t>(commands_.MatchedReaders()) >= readers) return;
   const double until = core::MonotonicSeconds() + 3.0;
   while (core::MonotonicSeconds() < until &&
-         (static_cast<size_t>(readers->rewards.MatchedWriters()) < simulators ||
-          static_cast<size_t>(readers->observations.MatchedWriters()) < perceptions ||
-          readers->actions.MatchedWriters() < 1)) {
+         static_cast<size_t>(commands_.MatchedReaders()) < readers) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  // Matching is not symmetric in time: the writers may match these readers a little after the
-  // readers matched them, and a sample written in between is lost to them (an evaluator's first
-  // observation: its episode then waited out the lease, 15 of 123 back-to-back requests).
-  std::this_thread::sleep_for(std::chrono::milliseconds(kWriterMatchGraceMs));
-  return readers;
+  // Matching is not symmetric in time: a reader may match this writer a little after the writer
+  // matched it, and a sample written in between is lost to it.
+  constexpr int kReaderMatchGraceMs = 250;
+  std::this_thread::sleep_for(std::chrono::milliseconds(kReaderMatchGraceMs));
 }
 
 void EpisodeRunner::RefreshSimulators(coord::EpisodeScheduler& scheduler) {
@@ -112,6 +88,8 @@ void EpisodeRunner::Dispatch(const coord::Assignment& a, bool stop) {
   c.scenario_yaml(a.spec.scenario_yaml);
   c.behaviour(a.spec.behaviour);
   c.actor(options_.actor);
+  c.owner(owner_);
+  c.record_image(a.spec.record_images);
   c.stop(stop);
   commands_.Write(c);
 }
@@ -134,11 +112,11 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
                         const OnEpisode& on_episode, const std::atomic<bool>& stop,
                         const RunHooks& hooks) {
   auto log = core::Logger("runner");
-  // Samples are received and queued only while a run is on: an idle evaluator must not keep
-  // every sample of the training episodes on the domain (it did: 1.3 GB after 10 minutes of PPO).
+  // Rows are queued only while a run is on: those that come between runs are of episodes no
+  // longer open.
+  WaitForCommandReaders();
   events_.Drain();
   running_ = true;
-  const std::unique_ptr<Readers> readers = held_readers_ ? nullptr : OpenReaders(hooks);
   struct NotRunning {
     std::atomic<bool>& flag;
     ~NotRunning() { flag = false; }
@@ -167,15 +145,18 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
       }
       continue;
     }
-    std::deque<Event> batch = events_.Drain();
-    batch.push_front(std::move(*first));
+    std::deque<msg::ObservationBatch> batches = events_.Drain();
+    batches.push_front(std::move(*first));
+    if (hooks.on_observations) hooks.on_observations(batches);
     const double t = core::MonotonicSeconds();
     last_progress = t;
-    for (auto& e : batch) Apply(state, e, t);
+    for (const auto& b : batches) {
+      for (const auto& row : b.rows()) Apply(state, row, t);
+    }
     HandOver(state, on_episode, hooks);
   }
   counters_.duplicates = state.assembler.Duplicates();
-  counters_.stale = state.assembler.Stale();
+  counters_.stale = state.assembler.Stale() + foreign_rows_;
 }
 
 void EpisodeRunner::Schedule(RunState& state, double now) {
@@ -203,29 +184,30 @@ void EpisodeRunner::Schedule(RunState& state, double now) {
   }
 }
 
-void EpisodeRunner::Apply(RunState& state, Event& event, double t) {
-  std::visit(
-      [&](auto& m) {
-        const coord::EpisodeKey key = KeyOf(m);
-        auto env = state.env_of.find(key);
-        if (env != state.env_of.end()) state.scheduler.Touch(env->second, key, t);
-        using T = std::decay_t<decltype(m)>;
-        if constexpr (std::is_same_v<T, msg::Observation>) {
-          state.assembler.AddObservation(key, m.step(), FromMsg(m));
-        } else if constexpr (std::is_same_v<T, msg::Action>) {
-          if (env != state.env_of.end()) {  // an action of this run's open episodes
-            if (m.policy_version() < counters_.max_policy_version) {
-              ++counters_.version_regressions;
-            } else {
-              counters_.max_policy_version = m.policy_version();
-            }
-          }
-          state.assembler.AddAction(key, m.step(), FromMsg(m));
+void EpisodeRunner::Apply(RunState& state, const msg::ObservationRow& row, double t) {
+  if (row.owner() != owner_) {  // another runner's episode (e.g. one before this process)
+    ++foreign_rows_;
+    return;
+  }
+  const coord::EpisodeKey key = KeyOf(row);
+  auto env = state.env_of.find(key);
+  if (env != state.env_of.end()) state.scheduler.Touch(env->second, key, t);
+  // The step that led to this row: its executed action (unless it failed) and its outcome.
+  const msg::StepResult& result = row.result();
+  if (result.present()) {
+    if (result.status() == 0) {
+      if (env != state.env_of.end()) {  // an action of this run's open episodes
+        if (result.policy_version() < counters_.max_policy_version) {
+          ++counters_.version_regressions;
         } else {
-          state.assembler.AddReward(key, m.step(), FromMsg(m));
+          counters_.max_policy_version = result.policy_version();
         }
-      },
-      event);
+      }
+      state.assembler.AddAction(key, result.step(), ExecutedAction(result, row.behaviour()));
+    }
+    state.assembler.AddReward(key, result.step(), FromMsg(result));
+  }
+  if (row.has_features()) state.assembler.AddObservation(key, row.step(), FromMsg(row));
 }
 
 void EpisodeRunner::HandOver(RunState& state, const OnEpisode& on_episode,

@@ -144,7 +144,6 @@ void TrainingRun::Train() {
     return (streaming_ && tally_.streamed_steps >= step_budget_) || watch_.Lost();
   };
   const auto on_episode = [this](coord::CompletedEpisode&& ep) { OnEpisode(std::move(ep)); };
-  if (eval_every_ > 0 || sync_replay_) runner_->KeepReadersOpen(hooks_);
   size_t begin = 0;
   for (;;) {
     const size_t end = PartEnd(begin);
@@ -157,7 +156,6 @@ void TrainingRun::Train() {
     if (begin >= specs_.size() || stop_ || watch_.Lost()) break;
     BetweenParts(done_before_part);
   }
-  runner_->CloseReaders();
 }
 
 // Parts end at the next multiple of eval.every episodes and, with sync_replay, of

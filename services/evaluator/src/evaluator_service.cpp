@@ -58,17 +58,17 @@ EvaluatorService::EvaluatorService(transport::Participant& participant, Evaluato
       options_(options),
       peers_(participant),
       runner_(participant, peers_, RunnerOptions{id_, options.lease_s, 0.0}),
-      actions_out_(participant, topics::kAction, Purpose::kControl),
+      actions_out_(participant, topics::kActionBatchPrefix),
       status_(participant, ServiceIdentity{id_, "evaluator", 0}, [this] { return CountersNow(); }) {
   // Created last: requests may arrive as soon as it exists.
-  replier_ = std::make_unique<
-      transport::Replier<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>>(
-      participant, topics::kEvalService,
-      [this](const msg::EvalRequest& r) { return Handle(r); });
-  probe_replier_ = std::make_unique<
-      transport::Replier<msg::ProbeRequestPubSubType, msg::EvalReportPubSubType>>(
-      participant, topics::kProbeService,
-      [this](const msg::ProbeRequest& r) { return HandleProbe(r); });
+  replier_ =
+      std::make_unique<transport::Replier<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>>(
+          participant, topics::kEvalService,
+          [this](const msg::EvalRequest& r) { return Handle(r); });
+  probe_replier_ =
+      std::make_unique<transport::Replier<msg::ProbeRequestPubSubType, msg::EvalReportPubSubType>>(
+          participant, topics::kProbeService,
+          [this](const msg::ProbeRequest& r) { return HandleProbe(r); });
 }
 
 EvaluatorService::~EvaluatorService() {
@@ -100,13 +100,37 @@ msg::EvalReport EvaluatorService::HandleProbe(const msg::ProbeRequest& request) 
   return report;
 }
 
-RunHooks EvaluatorService::ActingHooks() {
+RunHooks EvaluatorService::ActingHooks(learn::Policy& policy, Recording& recording) {
   RunHooks hooks;
-  // Observations of our episodes are acted on by Run(), on the service's own thread.
-  hooks.on_observation = [this](const msg::Observation& o) {
-    if (!o.terminal()) observations_in_.Push(msg::Observation(o));
+  // The observations of our episodes, acted on at once on the request's thread, in one
+  // ActionBatch per simulator; the traced episode's images are kept on the way.
+  hooks.on_observations = [this, &policy,
+                           &recording](const std::deque<msg::ObservationBatch>& batches) {
+    std::vector<PendingObservation> rows;
+    for (const auto& b : batches) {
+      AppendRowsToAnswer(b, rows);
+      for (const auto& row : b.rows()) Record(row, recording);
+    }
+    if (rows.empty()) return;
+    std::vector<const msg::ObservationRow*> acting;
+    acting.reserve(rows.size());
+    for (const auto& r : rows) acting.push_back(&r.row);
+    const learn::Matrix out = policy.Act(ObservationRows(acting, policy.ObservationSize()));
+    ActionBatches answer(actions_out_);
+    for (size_t i = 0; i < rows.size(); ++i) {
+      answer.Add(rows[i],
+                 MakeActionRow(*acting[i], out, static_cast<Eigen::Index>(i), policy.Version()));
+    }
+    actions_ += answer.Send();
   };
   return hooks;
+}
+
+void EvaluatorService::Record(const msg::ObservationRow& row, Recording& recording) {
+  if (row.image().empty() || row.episode_id() != recording.episode_id) return;
+  std::string error;
+  const auto image = RecordedImage(row, error);
+  if (image) recording.images[row.step()] = image->clone();
 }
 
 Counters EvaluatorService::CountersNow() const {
@@ -117,22 +141,7 @@ Counters EvaluatorService::CountersNow() const {
 
 void EvaluatorService::Run() {
   core::Logger("evaluator")->info("{} ready", id_);
-  while (!StopRequested()) {
-    auto first = observations_in_.Pop(std::chrono::milliseconds(100));
-    if (!first) continue;
-    std::deque<msg::Observation> batch = observations_in_.Drain();
-    batch.push_front(std::move(*first));
-    std::lock_guard<std::mutex> lock(policy_mutex_);
-    if (!policy_) continue;
-    std::vector<const msg::Observation*> rows;
-    for (const auto& o : batch) rows.push_back(&o);
-    const learn::Matrix out = policy_->Act(ObservationRows(rows, policy_->ObservationSize()));
-    for (size_t i = 0; i < rows.size(); ++i) {
-      actions_out_.Write(
-          MakeAction(*rows[i], out, static_cast<Eigen::Index>(i), policy_name_, policy_->Version()));
-      ++actions_;
-    }
-  }
+  WaitForStop();
   status_.PublishNow("stopping");
 }
 
@@ -149,27 +158,6 @@ msg::EvalReport EvaluatorService::Answer(nlohmann::json summary, const msg::Eval
   return report;
 }
 
-std::unique_ptr<transport::Reader<msg::SensorFramePubSubType>> EvaluatorService::RecordImages(
-    uint64_t episode_id, std::mutex& mutex, std::map<uint32_t, cv::Mat>& images) {
-  // A reader that lives for this request only (frames of every other episode are dropped at
-  // once).
-  auto frames = std::make_unique<transport::Reader<msg::SensorFramePubSubType>>(
-      participant_, topics::kSensorFrame, transport::Purpose::kControl,
-      [this, episode_id, &mutex, &images](msg::SensorFrame&& f) {
-        if (f.episode_id() != episode_id || f.actor() != id_) return;
-        std::string error;
-        const auto image = FrameImage(f, error);
-        if (!image) return;
-        std::lock_guard<std::mutex> lock(mutex);
-        images[f.step()] = image->clone();
-      });
-  const size_t simulators = peers_.Live("simulator").size();
-  for (int i = 0; i < 100 && static_cast<size_t>(frames->MatchedWriters()) < simulators; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return frames;
-}
-
 msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
   auto log = core::Logger("evaluator");
   ++requests_;
@@ -178,15 +166,11 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
     if (request.episodes() == 0 || request.repeats() == 0) {
       throw core::UsageError("episodes and repeats must be at least 1");
     }
-    const auto scenario = robots::Robots().Build(request.scenario(), request.scenario_yaml(),
-                                                 "scenario overrides");
-    {
-      std::lock_guard<std::mutex> lock(policy_mutex_);
-      policy_ = robots::MakePolicy(request.policy(), *scenario, robots::Robots());
-      policy_name_ = request.policy();
-    }
-    log->info("evaluating {} on {}: {} episodes x {} repeats", request.policy(),
-              request.scenario(), request.episodes(), request.repeats());
+    const auto scenario =
+        robots::Robots().Build(request.scenario(), request.scenario_yaml(), "scenario overrides");
+    const auto policy = robots::MakePolicy(request.policy(), *scenario, robots::Robots());
+    log->info("evaluating {} on {}: {} episodes x {} repeats", request.policy(), request.scenario(),
+              request.episodes(), request.repeats());
     std::vector<coord::EpisodeSpec> specs;
     std::map<uint64_t, uint32_t> repeat_of;
     for (uint32_t r = 0; r < request.repeats(); ++r) {
@@ -200,10 +184,11 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
     }
     // The first episode is traced (with its sensor images where the robot shows them).
     const uint64_t traced = specs.front().episode_id;
-    std::mutex images_mutex;
-    std::map<uint32_t, cv::Mat> images;
-    const auto frames = scenario->RecordsImages() ? RecordImages(traced, images_mutex, images)
-                                                  : nullptr;
+    Recording recording;
+    if (scenario->RecordsImages()) {
+      specs.front().record_images = true;
+      recording.episode_id = traced;
+    }
     const auto evaluation = scenario->MakeEvaluation(static_cast<int>(request.repeats()));
     nlohmann::json first_trace;
     uint64_t failed = 0;
@@ -215,10 +200,7 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
         return;
       }
       evaluation->AddEpisode(r, ep);
-      if (ep.key.episode_id == traced) {
-        std::lock_guard<std::mutex> lock(images_mutex);
-        first_trace = scenario->Trace(ep, images);
-      }
+      if (ep.key.episode_id == traced) first_trace = scenario->Trace(ep, recording.images);
     });
     runner_.Run(
         specs,
@@ -226,7 +208,7 @@ msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
           ++episodes_;
           in_order.Finished(std::move(ep));
         },
-        StopFlag(), ActingHooks());
+        StopFlag(), ActingHooks(*policy, recording));
     in_order.Flush();
     report = Answer(evaluation->Summary(), request, failed, std::move(first_trace));
   } catch (const std::exception& e) {

@@ -53,7 +53,7 @@ std::vector<std::string> HostedBehaviours(const std::vector<std::string>& asked)
 
 LearnerService::LearnerService(transport::Participant& participant, LearnerOptions options)
     : id_(options.service_id.empty() ? MakeServiceId("learner") : options.service_id),
-      actions_out_(participant, topics::kAction, Purpose::kControl) {
+      actions_out_(participant, topics::kActionBatchPrefix) {
   origin_.experiment = options.experiment_name;
   origin_.experiment_yaml = options.experiment_yaml;
   origin_.trained_scenario = options.trained_scenario;
@@ -71,9 +71,9 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
   command_reader_ = std::make_unique<transport::Reader<msg::EpisodeCommandPubSubType>>(
       participant, topics::kEpisodeCommand, Purpose::kControl,
       [this](msg::EpisodeCommand&& c) { OnCommand(std::move(c)); });
-  observation_reader_ = std::make_unique<transport::Reader<msg::ObservationPubSubType>>(
-      participant, topics::kObservation, Purpose::kControl,
-      [this](std::vector<msg::Observation>&& batch) { OnObservations(std::move(batch)); });
+  observation_reader_ = std::make_unique<transport::Reader<msg::ObservationBatchPubSubType>>(
+      participant, topics::ObservationTopic(topics::kLearnerActor), Purpose::kRouted,
+      [this](std::vector<msg::ObservationBatch>&& b) { OnObservations(std::move(b)); });
   experience_reader_ = std::make_unique<transport::Reader<msg::ExperiencePubSubType>>(
       participant, topics::kExperience, Purpose::kExperience,
       [this](msg::Experience&& e) { OnExperience(std::move(e)); });
@@ -140,7 +140,7 @@ void LearnerService::OnExperience(msg::Experience&& e) {
 
 void LearnerService::ReleaseHeld(Hosted& hosted) {
   // The envs held at the batch's end continue with the new version.
-  std::vector<msg::Observation> held = std::move(hosted.held);
+  std::vector<PendingObservation> held = std::move(hosted.held);
   hosted.held.clear();
   hosted.held_count = 0;
   if (!held.empty()) ActOn(held);
@@ -159,22 +159,27 @@ learn::Policy& LearnerService::PolicyFor(const std::string& behaviour,
   return *it->second;
 }
 
-void LearnerService::ActLearner(Hosted& hosted, const std::vector<const msg::Observation*>& rows) {
+void LearnerService::ActLearner(Hosted& hosted,
+                                const std::vector<const PendingObservation*>& rows,
+                                ActionBatches& out) {
   learn::HostedLearner& learner = *hosted.learner;
   const size_t n = std::min(rows.size(), learner.Quota());
   if (n > 0) {
-    const std::vector<const msg::Observation*> acting(rows.begin(),
-                                                      rows.begin() + static_cast<ptrdiff_t>(n));
+    std::vector<const msg::ObservationRow*> acting;
     std::vector<learn::StepKey> keys;
+    acting.reserve(n);
     keys.reserve(n);
-    for (const auto* o : acting) keys.push_back({o->episode_id(), o->attempt(), o->step()});
-    const learn::Matrix out = learner.Act(keys, ObservationRows(acting, learner.ObservationSize()));
+    for (size_t i = 0; i < n; ++i) {
+      const msg::ObservationRow& o = rows[i]->row;
+      acting.push_back(&o);
+      keys.push_back({o.episode_id(), o.attempt(), o.step()});
+    }
+    const learn::Matrix actions =
+        learner.Act(keys, ObservationRows(acting, learner.ObservationSize()));
     ++batches_;
     const unsigned version = learner.Version();
     for (size_t i = 0; i < n; ++i) {
-      actions_out_.Write(MakeAction(*acting[i], out, static_cast<Eigen::Index>(i),
-                                    acting[i]->behaviour(), version));
-      ++actions_;
+      out.Add(*rows[i], MakeActionRow(*acting[i], actions, static_cast<Eigen::Index>(i), version));
     }
   }
   for (size_t i = n; i < rows.size(); ++i) hosted.held.push_back(*rows[i]);
@@ -182,45 +187,52 @@ void LearnerService::ActLearner(Hosted& hosted, const std::vector<const msg::Obs
 }
 
 void LearnerService::ActPolicy(learn::Policy& policy,
-                               const std::vector<const msg::Observation*>& rows) {
-  const learn::Matrix out = policy.Act(ObservationRows(rows, policy.ObservationSize()));
+                               const std::vector<const PendingObservation*>& rows,
+                               ActionBatches& out) {
+  std::vector<const msg::ObservationRow*> acting;
+  acting.reserve(rows.size());
+  for (const auto* r : rows) acting.push_back(&r->row);
+  const learn::Matrix actions = policy.Act(ObservationRows(acting, policy.ObservationSize()));
   ++batches_;
   for (size_t i = 0; i < rows.size(); ++i) {
-    actions_out_.Write(MakeAction(*rows[i], out, static_cast<Eigen::Index>(i),
-                                  rows[i]->behaviour(), policy.Version()));
-    ++actions_;
+    out.Add(*rows[i],
+            MakeActionRow(*acting[i], actions, static_cast<Eigen::Index>(i), policy.Version()));
   }
 }
 
-void LearnerService::ActOn(std::vector<msg::Observation>& batch) {
+void LearnerService::ActOn(std::vector<PendingObservation>& batch) {
   // Group rows by policy so that each policy runs once over all its envs: a learner over every
   // env, a hand-coded controller per scenario it was calibrated for.
-  std::map<std::string, std::vector<const msg::Observation*>> by_learner;
-  std::map<std::string, std::vector<const msg::Observation*>> by_policy;
+  std::map<std::string, std::vector<const PendingObservation*>> by_learner;
+  std::map<std::string, std::vector<const PendingObservation*>> by_policy;
   std::map<std::string, learn::Policy*> policy_of;
-  std::vector<msg::Observation> still_waiting;
-  for (auto& obs : batch) {
+  std::vector<PendingObservation> still_waiting;
+  for (auto& pending : batch) {
+    const msg::ObservationRow& obs = pending.row;
     auto c = commands_.find(obs.env_id());
     if (c == commands_.end() || c->second.episode_id() != obs.episode_id() ||
-        c->second.attempt() != obs.attempt()) {
-      still_waiting.push_back(std::move(obs));
+        c->second.attempt() != obs.attempt() || c->second.owner() != obs.owner()) {
+      still_waiting.push_back(std::move(pending));
       continue;
     }
     if (learners_.count(obs.behaviour()) != 0) {
-      by_learner[obs.behaviour()].push_back(&obs);
+      by_learner[obs.behaviour()].push_back(&pending);
       continue;
     }
     const std::string key = obs.behaviour() + "\n" + c->second.scenario() + "\n" +
                             c->second.scenario_yaml();
     try {
       policy_of[key] = &PolicyFor(obs.behaviour(), key, c->second);
-      by_policy[key].push_back(&obs);
+      by_policy[key].push_back(&pending);
     } catch (const std::exception& e) {
       core::Logger("learner")->error("episode {}: {}", obs.episode_id(), e.what());
     }
   }
-  for (auto& [name, rows] : by_learner) ActLearner(learners_.at(name), rows);
-  for (auto& [key, rows] : by_policy) ActPolicy(*policy_of.at(key), rows);
+  // Every row answered in this pass goes back in one ActionBatch per simulator.
+  ActionBatches out(actions_out_);
+  for (auto& [name, rows] : by_learner) ActLearner(learners_.at(name), rows, out);
+  for (auto& [key, rows] : by_policy) ActPolicy(*policy_of.at(key), rows, out);
+  actions_ += out.Send();
   // Observations whose command has not arrived yet wait for it (bounded: stale ones of other
   // runs must not pile up). Appended, not assigned: ActOn also runs for released held rows while
   // others wait.
@@ -238,18 +250,20 @@ void LearnerService::OnCommand(msg::EpisodeCommand&& command) {
   std::lock_guard<std::mutex> lock(mutex_);
   commands_[command.env_id()] = std::move(command);
   if (!waiting_.empty()) {
-    std::vector<msg::Observation> batch = std::move(waiting_);
+    std::vector<PendingObservation> batch = std::move(waiting_);
     waiting_.clear();
     ActOn(batch);
   }
 }
 
-void LearnerService::OnObservations(std::vector<msg::Observation>&& batch) {
-  std::vector<msg::Observation> mine;
-  mine.reserve(batch.size());
-  for (auto& o : batch) {
-    if (!o.terminal() && o.actor() == topics::kLearnerActor && behaviours_.count(o.behaviour())) {
-      mine.push_back(std::move(o));
+void LearnerService::OnObservations(std::vector<msg::ObservationBatch>&& batches) {
+  std::vector<PendingObservation> mine;
+  {
+    std::vector<PendingObservation> rows;
+    for (const auto& b : batches) AppendRowsToAnswer(b, rows);
+    mine.reserve(rows.size());
+    for (auto& r : rows) {
+      if (behaviours_.count(r.row.behaviour()) != 0) mine.push_back(std::move(r));
     }
   }
   if (mine.empty()) return;

@@ -1,6 +1,8 @@
 #include "pursuit/services/simulator_service.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/logging.hpp"
@@ -16,34 +18,20 @@ SimulatorService::SimulatorService(transport::Participant& participant, Simulato
     : id_(options.service_id.empty() ? MakeServiceId("simulator") : options.service_id),
       options_(options),
       slots_(static_cast<size_t>(options.slots)),
-      frames_(participant, topics::kSensorFrame, Purpose::kControl),
-      rewards_(participant, topics::kReward, Purpose::kControl),
+      sensors_(participant, topics::kSensorBatch, Purpose::kBatch),
       commands_(participant, topics::kEpisodeCommand, Purpose::kControl,
-                [this](msg::EpisodeCommand&& c) {
-                  if (c.simulator_id() != id_) return;
-                  std::lock_guard<std::mutex> lock(mutex_);
-                  OnCommand(c);
-                }),
-      actions_(participant, topics::kAction, Purpose::kControl,
-               [this](msg::Action&& a) {
-                 // Latency is taken on arrival, before any queueing inside this service.
-                 if (a.frame_publish_ns() > 0) {
-                   latency_.Add(static_cast<double>(core::MonotonicNanos() - a.frame_publish_ns()) /
-                                1e3);
-                 }
-                 std::lock_guard<std::mutex> lock(mutex_);
-                 try {
-                   OnAction(a);
-                 } catch (const std::exception& e) {  // never across the DDS callback
-                   core::Logger("simulator")->error("action for env {}: {}", a.env_id(), e.what());
-                 }
-               }),
+                [this](std::vector<msg::EpisodeCommand>&& c) { OnCommands(std::move(c)); }),
+      actions_(participant, topics::ActionTopic(id_), Purpose::kRouted,
+               [this](std::vector<msg::ActionBatch>&& b) { OnActions(std::move(b)); }),
       status_(participant, ServiceIdentity{id_, "simulator", static_cast<uint32_t>(options.slots)},
-              [this] { return CountersNow(); }) {}
+              [this] { return CountersNow(); }) {
+  pending_.simulator_id(id_);
+}
 
 Counters SimulatorService::CountersNow() const {
   return {{"steps", static_cast<double>(steps_.load())},
           {"episodes", static_cast<double>(episodes_.load())},
+          {"batches", static_cast<double>(batches_.load())},
           {"rejected_actions", static_cast<double>(rejected_actions_.load())},
           {"stale_actions", static_cast<double>(stale_actions_.load())},
           {"failed_commands", static_cast<double>(failed_commands_.load())},
@@ -52,10 +40,38 @@ Counters SimulatorService::CountersNow() const {
 }
 
 void SimulatorService::Run() {
-  auto log = core::Logger("simulator");
-  log->info("{} serving {} slots", id_, options_.slots);
-  WaitForStop();
+  core::Logger("simulator")->info("{} serving {} slots", id_, options_.slots);
+  while (!StopRequested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Rows of reset slots held for a step of the others that did not come in time.
+    if (!pending_.rows().empty() &&
+        core::MonotonicSeconds() - pending_since_s_ >= kResetHoldS) {
+      Publish();
+    }
+  }
   status_.PublishNow("stopping");
+}
+
+bool SimulatorService::AnySlotAwaitsAction() const {
+  for (const auto& s : slots_) {
+    if (s.active && s.awaiting_action) return true;
+  }
+  return false;
+}
+
+void SimulatorService::OnCommands(std::vector<msg::EpisodeCommand>&& commands) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& c : commands) {
+    if (c.simulator_id() != id_) continue;
+    try {
+      OnCommand(c);
+    } catch (const std::exception& e) {  // never across the DDS callback
+      core::Logger("simulator")->error("command for env {}: {}", c.env_id(), e.what());
+    }
+  }
+  // A new episode joins the step of the slots that wait for actions; alone, it goes now.
+  if (!AnySlotAwaitsAction()) Publish();
 }
 
 void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
@@ -69,6 +85,7 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
   Slot& slot = slots_[command.slot()];
   if (command.stop()) {
     slot.active = false;
+    slot.awaiting_action = false;
     return;
   }
   const std::string key = command.scenario() + "\n" + command.scenario_yaml();
@@ -85,14 +102,11 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
     } catch (const std::exception& e) {
       ++failed_commands_;
       slot.active = false;
+      slot.awaiting_action = false;
       slot.env.reset();
       log->error("episode {}: cannot build scenario: {}", command.episode_id(), e.what());
       // The episode ends at once with an error status so its owner does not wait.
-      Slot failed;
-      failed.env_id = command.env_id();
-      failed.episode_id = command.episode_id();
-      failed.attempt = command.attempt();
-      PublishReward(failed, 0, sim::StepOutcome{}, 2, std::string("scenario: ") + e.what());
+      QueueFailure(command, FailedStep(0, 2, std::string("scenario: ") + e.what()));
       return;
     }
   }
@@ -102,23 +116,43 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
   slot.attempt = command.attempt();
   slot.behaviour = command.behaviour();
   slot.actor = command.actor();
+  slot.owner = command.owner();
+  slot.record_image = command.record_image();
   slot.env->Reset(command.seed());
   ++episodes_;
-  PublishFrame(slot, false);
+  QueueRow(slot, false, msg::StepResult{});
 }
 
-void SimulatorService::OnAction(const msg::Action& action) {
+void SimulatorService::OnActions(std::vector<msg::ActionBatch>&& batches) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& batch : batches) {
+    // Latency is taken on arrival, before any queueing inside this service.
+    if (batch.frame_publish_ns() > 0) {
+      latency_.Add(static_cast<double>(core::MonotonicNanos() - batch.frame_publish_ns()) / 1e3);
+    }
+    for (const auto& row : batch.rows()) {
+      try {
+        OnAction(row);
+      } catch (const std::exception& e) {  // never across the DDS callback
+        core::Logger("simulator")->error("action for env {}: {}", row.env_id(), e.what());
+      }
+    }
+  }
+  Publish();
+}
+
+void SimulatorService::OnAction(const msg::ActionRow& action) {
   Slot* slot = nullptr;
   for (auto& s : slots_) {
     if (s.active && s.env_id == action.env_id()) slot = &s;
   }
-  if (slot == nullptr) return;  // another simulator's env
-  if (slot->episode_id != action.episode_id() ||
-      slot->attempt != action.attempt() ||
+  if (slot == nullptr || slot->episode_id != action.episode_id() ||
+      slot->attempt != action.attempt() || !slot->awaiting_action ||
       static_cast<int>(action.step()) != slot->env->Reading().step) {
-    ++stale_actions_;
+    ++stale_actions_;  // an old attempt's, a repeated one, or one for a slot reset since
     return;
   }
+  slot->awaiting_action = false;
   const auto& values = action.values();
   bool finite = true;
   for (float v : values) finite = finite && std::isfinite(v);
@@ -128,53 +162,68 @@ void SimulatorService::OnAction(const msg::Action& action) {
         "action rejected: expected " + std::to_string(slot->env->ActionSize()) +
         " finite value(s), got " + std::to_string(values.size()) + (finite ? "" : " with NaN/inf");
     core::Logger("simulator")
-        ->warn("episode {} step {} ({}): {}", slot->episode_id, action.step(), action.behaviour(),
+        ->warn("episode {} step {} ({}): {}", slot->episode_id, action.step(), slot->behaviour,
                detail);
-    PublishReward(*slot, action.step(), sim::StepOutcome{}, 1, detail);
+    msg::EpisodeCommand owner;
+    owner.env_id(slot->env_id);
+    owner.episode_id(slot->episode_id);
+    owner.attempt(slot->attempt);
+    owner.behaviour(slot->behaviour);
+    owner.actor(slot->actor);
+    owner.owner(slot->owner);
+    QueueFailure(owner, FailedStep(action.step(), 1, detail));
     slot->active = false;
     return;
   }
   const std::vector<double> a(values.begin(), values.end());
   const sim::StepOutcome outcome = slot->env->Step(a);
   ++steps_;
-  PublishReward(*slot, action.step(), outcome, 0, "");
+  msg::StepResult result = ToMsg(action.step(), a, action.policy_version(), outcome);
+  result.ground_truth(ToMsg(slot->env->GroundTruth()));
   const bool done = outcome.terminated || outcome.truncated;
-  PublishFrame(*slot, done);
+  QueueRow(*slot, done, std::move(result));
   if (done) slot->active = false;
 }
 
-void SimulatorService::PublishFrame(Slot& slot, bool terminal) {
-  msg::SensorFrame frame;
-  frame.env_id(slot.env_id);
-  frame.episode_id(slot.episode_id);
-  frame.attempt(slot.attempt);
-  frame.step(static_cast<uint32_t>(slot.env->Reading().step));
-  frame.behaviour(slot.behaviour);
-  frame.actor(slot.actor);
-  frame.robot(slot.robot);
-  frame.terminal(terminal);
-  FillSensorFrame(slot.env->Reading(), frame);
-  frame.publish_ns(core::MonotonicNanos());
-  frames_.Write(frame);
+void SimulatorService::QueueRow(Slot& slot, bool terminal, msg::StepResult result) {
+  if (pending_.rows().empty()) pending_since_s_ = core::MonotonicSeconds();
+  msg::SensorRow& row = pending_.rows().emplace_back();
+  row.env_id(slot.env_id);
+  row.episode_id(slot.episode_id);
+  row.attempt(slot.attempt);
+  row.step(static_cast<uint32_t>(slot.env->Reading().step));
+  row.behaviour(slot.behaviour);
+  row.actor(slot.actor);
+  row.owner(slot.owner);
+  row.robot(slot.robot);
+  row.terminal(terminal);
+  row.record_image(slot.record_image);
+  FillSensorRow(slot.env->Reading(), row);
+  row.result(std::move(result));
+  slot.awaiting_action = !terminal;
 }
 
-void SimulatorService::PublishReward(const Slot& slot, uint32_t step,
-                                     const sim::StepOutcome& outcome, uint32_t status,
-                                     const std::string& detail) {
-  msg::Reward r;
-  r.env_id(slot.env_id);
-  r.episode_id(slot.episode_id);
-  r.attempt(slot.attempt);
-  r.step(step);
-  r.reward(outcome.reward);
-  r.terms(ToMsg(outcome.terms));
-  r.terminated(outcome.terminated);
-  r.truncated(outcome.truncated);
-  r.success(outcome.success);
-  r.status(status);
-  r.status_detail(detail);
-  if (status == 0 && slot.env) r.ground_truth(ToMsg(slot.env->GroundTruth()));
-  rewards_.Write(r);
+void SimulatorService::QueueFailure(const msg::EpisodeCommand& command, msg::StepResult result) {
+  if (pending_.rows().empty()) pending_since_s_ = core::MonotonicSeconds();
+  msg::SensorRow& row = pending_.rows().emplace_back();
+  row.env_id(command.env_id());
+  row.episode_id(command.episode_id());
+  row.attempt(command.attempt());
+  row.step(result.step() + 1);
+  row.behaviour(command.behaviour());
+  row.actor(command.actor());
+  row.owner(command.owner());
+  row.has_frame(false);
+  row.terminal(true);
+  row.result(std::move(result));
+}
+
+void SimulatorService::Publish() {
+  if (pending_.rows().empty()) return;
+  pending_.publish_ns(core::MonotonicNanos());
+  sensors_.Write(pending_);
+  ++batches_;
+  pending_.rows().clear();
 }
 
 }  // namespace pursuit::services

@@ -98,16 +98,26 @@ msg::EpisodeCommand Command(uint32_t env) {
   return c;
 }
 
-msg::Observation Observation(uint32_t env, uint32_t step, float feature) {
-  msg::Observation o;
+constexpr const char* kSimulator = "sim-fake-learner-test";
+
+msg::ObservationRow Observation(uint32_t env, uint32_t step, float feature) {
+  msg::ObservationRow o;
   o.env_id(env);
   o.episode_id(100 + env);
   o.attempt(0);
   o.step(step);
   o.behaviour("fake");
-  o.actor(std::string(topics::kLearnerActor));
+  o.has_features(true);
   o.features({feature, 0.0F});
   return o;
+}
+
+msg::ObservationBatch Observations(std::vector<msg::ObservationRow> rows) {
+  msg::ObservationBatch b;
+  b.simulator_id(kSimulator);
+  b.actor(std::string(topics::kLearnerActor));
+  b.rows(std::move(rows));
+  return b;
 }
 
 msg::Transition Transition(uint32_t env, uint32_t step) {
@@ -125,7 +135,7 @@ msg::Transition Transition(uint32_t env, uint32_t step) {
 
 struct Received {
   std::mutex mutex;
-  std::vector<msg::Action> actions;
+  std::vector<msg::ActionRow> actions;
   size_t Count() {
     std::lock_guard<std::mutex> lock(mutex);
     return actions.size();
@@ -155,15 +165,16 @@ TEST(LearnerHost, HostsALearnerRegisteredFromTheTestTree) {
   options.behaviours = {"fake"};
   testing::Hosted learner(std::make_unique<LearnerService>(p, options));
   Received received;
-  transport::Reader<msg::ActionPubSubType> actions(
-      p, topics::kAction, transport::Purpose::kControl, [&](msg::Action&& a) {
+  // The learner answers on the topic of the simulator the observations came from.
+  transport::Reader<msg::ActionBatchPubSubType> actions(
+      p, topics::ActionTopic(kSimulator), transport::Purpose::kRouted, [&](msg::ActionBatch&& b) {
         std::lock_guard<std::mutex> lock(received.mutex);
-        received.actions.push_back(std::move(a));
+        for (auto& a : b.rows()) received.actions.push_back(std::move(a));
       });
   transport::Writer<msg::EpisodeCommandPubSubType> commands(p, topics::kEpisodeCommand,
                                                             transport::Purpose::kControl);
-  transport::Writer<msg::ObservationPubSubType> observations(p, topics::kObservation,
-                                                             transport::Purpose::kControl);
+  transport::Writer<msg::ObservationBatchPubSubType> observations(
+      p, topics::ObservationTopic(topics::kLearnerActor), transport::Purpose::kRouted);
   transport::Writer<msg::ExperiencePubSubType> experience(p, topics::kExperience,
                                                           transport::Purpose::kExperience);
   ASSERT_TRUE(WaitFor([&] { return !peers.Live("learner").empty(); }, 30s));
@@ -175,7 +186,8 @@ TEST(LearnerHost, HostsALearnerRegisteredFromTheTestTree) {
   // Three envs ask; the learner's quota is two rows, so one is held.
   for (uint32_t env = 0; env < 3; ++env) commands.Write(Command(env));
   std::this_thread::sleep_for(200ms);
-  for (uint32_t env = 0; env < 3; ++env) observations.Write(Observation(env, 0, 0.4F));
+  observations.Write(Observations(
+      {Observation(0, 0, 0.4F), Observation(1, 0, 0.4F), Observation(2, 0, 0.4F)}));
   ASSERT_TRUE(WaitFor([&] { return received.Count() >= 2; }));
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(received.Count(), 2U);

@@ -13,6 +13,7 @@ struct EpisodeSpec {
   std::string scenario;       // e.g. head/swing
   std::string scenario_yaml;  // overrides of the scenario defaults
   std::string behaviour;      // acting policy
+  bool record_images = false;  // its sensor images come back with its observations (traces)
 };
 
 // Identifies one try of an episode; samples of another attempt are stale.

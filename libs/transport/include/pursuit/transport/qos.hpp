@@ -8,6 +8,10 @@ namespace pursuit::transport {
 
 enum class Purpose {
   kControl,     // per-env control streams: reliable, volatile, a few samples per instance
+  kBatch,       // the hot path's batches, one topic for all writers: reliable, volatile, unkeyed
+  kRouted,      // hot-path batches on a topic of one receiver (an actor's observations, a
+                // simulator's actions): as kBatch, but transient-local, so that a writer created
+                // when its receiver first shows up loses nothing to matching (DESIGN.md §4)
   kExperience,  // pooled transitions: reliable, keep-all with bounded resources
   kLatched,     // state a late joiner needs (snapshots, run config): transient-local keep-last-1
   kHeartbeat,   // service status: volatile keep-last-1, with a deadline and automatic liveliness
@@ -24,6 +28,9 @@ inline constexpr int kMaxEnvsPerDomain = 512;      // instances of each control 
 inline constexpr int kMaxServicesPerDomain = 256;  // instances of the status topic
 inline constexpr int kMaxClientsPerService = 64;   // instances of a request or latched topic
 inline constexpr int kControlDepth = 32;           // samples kept per env and control topic
+// Batches kept per writer of a batch topic: one per simulator and step is in flight in lock-step,
+// so the depth only covers repairs of batches lost under load.
+inline constexpr int kBatchDepth = 64;
 
 // Liveliness lease and status period of heartbeats, in seconds. A peer that misses its lease is
 // considered gone.

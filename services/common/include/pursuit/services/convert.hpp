@@ -15,32 +15,39 @@
 
 namespace pursuit::services {
 
-// Largest image a SensorFrame may carry (per side), to refuse corrupt or hostile frames.
+// Largest image a SensorRow may carry (per side), to refuse corrupt or hostile frames.
 inline constexpr int kMaxFrameSide = 4096;
 
-// Image and proprioception of a reading into a frame (the caller fills the header fields).
-void FillSensorFrame(const sim::SensorReading& reading, msg::SensorFrame& frame);
+// Image and proprioception of a reading into a row (the caller fills the header fields).
+void FillSensorRow(const sim::SensorReading& reading, msg::SensorRow& row);
 
-// A view of the frame's image, or nullopt with `error` saying what is wrong (unknown encoding,
+// A view of an image's bytes, or nullopt with `error` saying what is wrong (unknown encoding,
 // zero or oversize dimensions, byte count not matching width x height).
-std::optional<cv::Mat> FrameImage(const msg::SensorFrame& frame, std::string& error);
+std::optional<cv::Mat> ImageView(int width, int height, const std::string& encoding,
+                                 const std::vector<uint8_t>& data, std::string& error);
+// The row's frame; the image an observation row brought back (record_image rows).
+std::optional<cv::Mat> FrameImage(const msg::SensorRow& row, std::string& error);
+std::optional<cv::Mat> RecordedImage(const msg::ObservationRow& row, std::string& error);
 
 std::vector<msg::NamedValue> ToMsg(const sim::NamedValues& values);
 coord::NamedValues FromMsg(const std::vector<msg::NamedValue>& values);
 
-coord::StepObservation FromMsg(const msg::Observation& obs);
-coord::StepAction FromMsg(const msg::Action& action);
-coord::StepReward FromMsg(const msg::Reward& reward);
+// An outcome of a step, as the simulator puts it into the next row of its env.
+msg::StepResult ToMsg(uint32_t step, const std::vector<double>& action,
+                      uint32_t policy_version, const sim::StepOutcome& outcome);
+msg::StepResult FailedStep(uint32_t step, uint32_t status, const std::string& detail);
+
+coord::StepObservation FromMsg(const msg::ObservationRow& row);
+coord::StepReward FromMsg(const msg::StepResult& result);
+coord::StepAction ExecutedAction(const msg::StepResult& result, const std::string& behaviour);
 msg::Transition ToMsg(const coord::Transition& transition);
 
-coord::EpisodeKey KeyOf(const msg::Observation& m);
-coord::EpisodeKey KeyOf(const msg::Action& m);
-coord::EpisodeKey KeyOf(const msg::Reward& m);
+coord::EpisodeKey KeyOf(const msg::ObservationRow& m);
 
 // The policy input for a batch: one row per observation, `size` columns (missing values 0).
-learn::Matrix ObservationRows(const std::vector<const msg::Observation*>& batch, int size);
+learn::Matrix ObservationRows(const std::vector<const msg::ObservationRow*>& batch, int size);
 // The action answering `obs`: row `row` of `actions`, stamped with the observation's header.
-msg::Action MakeAction(const msg::Observation& obs, const learn::Matrix& actions, Eigen::Index row,
-                       const std::string& behaviour, uint32_t policy_version);
+msg::ActionRow MakeActionRow(const msg::ObservationRow& obs, const learn::Matrix& actions,
+                             Eigen::Index row, uint32_t policy_version);
 
 }  // namespace pursuit::services

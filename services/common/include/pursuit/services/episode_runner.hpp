@@ -3,17 +3,20 @@
 // finished episode with its transitions. Used by the coordinator (training episodes, acted on by
 // learners) and by the evaluator (evaluation episodes, acted on by itself).
 //
-//   EpisodeCommand --> simulator slot; the Observation, Action and Reward samples of the episode
-//   come back here and are joined by coord::TransitionAssembler; the scheduler's lease on the
-//   episode is renewed by every sample, and an episode whose lease expires (dead or hung
-//   simulator) is re-run with the next attempt number; samples of the old attempt are dropped.
+//   EpisodeCommand --> simulator slot; the episode's observation rows (each with the reward and
+//   executed action of the step before it) come back here on the actor's topic and are joined by
+//   coord::TransitionAssembler; the scheduler's lease on the episode is renewed by every row, and
+//   an episode whose lease expires (dead or hung simulator) is re-run with the next attempt
+//   number; rows of the old attempt are dropped. The reader of the actor's topic lives as long as
+//   the runner: a reader created per run joins a busy topic late (DESIGN.md §4), and between runs
+//   the topic carries nothing but this actor's rows, which are dropped.
 
 #include <atomic>
 #include <functional>
 #include <memory>
 #include <set>
 #include <string>
-#include <variant>
+#include <deque>
 #include <vector>
 
 #include "pursuit/coord/episode_scheduler.hpp"
@@ -51,9 +54,9 @@ struct RunHooks {
   // none come): true ends the run; episodes still running are stopped (EpisodeCommand with
   // stop = true) and not reported.
   std::function<bool()> enough;
-  // Called on a DDS thread with every observation of the run's actor (keep it short): the
-  // evaluator acts on them.
-  std::function<void(const msg::Observation&)> on_observation;
+  // Called on the run's thread with the observation batches of the run's actor as they come,
+  // before they are joined: the evaluator acts on them.
+  std::function<void(const std::deque<msg::ObservationBatch>&)> on_observations;
 };
 
 class EpisodeRunner {
@@ -64,14 +67,6 @@ class EpisodeRunner {
                 RunnerOptions options);
   ~EpisodeRunner();
 
-  // Keeps one set of readers open for the Run calls that follow (all with this same `hooks`,
-  // which must outlive them) until CloseReaders. Runs that follow each other closely (the
-  // coordinator's eval.every pauses) otherwise open new readers each time, and a simulator whose
-  // writer has not matched the new reader yet (discovery is not symmetric in time) loses the
-  // first samples of an episode to it: the episode then waits for its lease.
-  void KeepReadersOpen(const RunHooks& hooks);
-  void CloseReaders();
-
   // Blocks until every episode finished (committed or failed), `stop` is set, or no progress
   // was made for the timeout (throws std::runtime_error then).
   void Run(const std::vector<coord::EpisodeSpec>& episodes, const OnEpisode& on_episode,
@@ -80,32 +75,32 @@ class EpisodeRunner {
   const RunnerCounters& Counters() const { return counters_; }
 
  private:
-  using Event = std::variant<msg::Observation, msg::Action, msg::Reward>;
-  struct Readers;
-  // The run's readers, created for the run only: between runs this process receives no sample
-  // of other runs' episodes (an idle evaluator used as much CPU as a simulator deserialising
-  // the training's samples). Waits (up to 3 s) until they match the writers on the domain.
-  std::unique_ptr<Readers> OpenReaders(const RunHooks& hooks);
+  // Waits (up to 3 s) until every simulator and learner on the domain reads the commands.
+  void WaitForCommandReaders();
   // Adds slots of new simulators and re-queues the episodes of simulators that went away.
   void RefreshSimulators(coord::EpisodeScheduler& scheduler);
   // The parts of one Run's loop: assign free slots and expire leases; apply one sample; hand
   // streamed transitions and finished episodes to the caller.
   struct RunState;
   void Schedule(RunState& state, double now);
-  void Apply(RunState& state, Event& event, double t);
+  void Apply(RunState& state, const msg::ObservationRow& row, double t);
   void HandOver(RunState& state, const OnEpisode& on_episode, const RunHooks& hooks);
   void Dispatch(const coord::Assignment& a, bool stop = false);
+
+  // A name no other runner has, put into the commands of its episodes; their rows carry it back.
+  static std::string NewOwnerId();
 
   const PeerDirectory& peers_;
   RunnerOptions options_;
   RunnerCounters counters_;
+  const std::string owner_;
+  uint64_t foreign_rows_ = 0;
   std::set<std::string> known_simulators_;
   std::vector<coord::EpisodeKey> lost_attempts_;
-  core::BlockingQueue<Event> events_;
+  core::BlockingQueue<msg::ObservationBatch> events_;
   std::atomic<bool> running_{false};
-  std::unique_ptr<Readers> held_readers_;  // KeepReadersOpen's
-  transport::Participant& participant_;
   transport::Writer<msg::EpisodeCommandPubSubType> commands_;
+  transport::Reader<msg::ObservationBatchPubSubType> observations_;
 };
 
 }  // namespace pursuit::services

@@ -16,10 +16,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-#include "pursuit/core/blocking_queue.hpp"
 #include "pursuit/learn/policy.hpp"
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/msg/evalPubSubTypes.h"
+#include "pursuit/services/action_batches.hpp"
 #include "pursuit/services/episode_runner.hpp"
 #include "pursuit/services/service.hpp"
 #include "pursuit/services/status_board.hpp"
@@ -36,7 +36,7 @@ class EvaluatorService final : public Service {
  public:
   EvaluatorService(transport::Participant& participant, EvaluatorOptions options);
   ~EvaluatorService() override;
-  void Run() override;  // the acting loop
+  void Run() override;
 
   msg::EvalReport Handle(const msg::EvalRequest& request);
   // Implicit-model probe: synthetic states straight to the policy, no simulation.
@@ -44,11 +44,15 @@ class EvaluatorService final : public Service {
 
  private:
   Counters CountersNow() const;
-  // Keeps the sensor images of episode `episode_id` in `images` while the reader lives.
-  std::unique_ptr<transport::Reader<msg::SensorFramePubSubType>> RecordImages(
-      uint64_t episode_id, std::mutex& mutex, std::map<uint32_t, cv::Mat>& images);
-  // Hooks that queue the observations of this evaluator's episodes for Run() to act on.
-  RunHooks ActingHooks();
+  // The sensor images of the request's traced episode, by step (they come with its rows).
+  struct Recording {
+    uint64_t episode_id = 0;
+    std::map<uint32_t, cv::Mat> images;
+  };
+  // Hooks that act with `policy` on the observations of this evaluator's episodes and keep the
+  // traced episode's images in `recording`.
+  RunHooks ActingHooks(learn::Policy& policy, Recording& recording);
+  static void Record(const msg::ObservationRow& row, Recording& recording);
   // The successful answer: `summary` plus the request's identity, the failed episode count and
   // the first episode's trace. Shared by the head and snake evaluations.
   static msg::EvalReport Answer(nlohmann::json summary, const msg::EvalRequest& request,
@@ -59,15 +63,11 @@ class EvaluatorService final : public Service {
   EvaluatorOptions options_;
   PeerDirectory peers_;
   EpisodeRunner runner_;
-  std::mutex policy_mutex_;
-  std::unique_ptr<learn::Policy> policy_;
-  std::string policy_name_;
-  core::BlockingQueue<msg::Observation> observations_in_;
   uint64_t next_episode_id_ = 1ULL << 62U;  // apart from training episode ids
   std::atomic<uint64_t> requests_{0};
   std::atomic<uint64_t> episodes_{0};
   std::atomic<uint64_t> actions_{0};
-  transport::Writer<msg::ActionPubSubType> actions_out_;
+  transport::RoutedWriters<msg::ActionBatchPubSubType> actions_out_;
   StatusPublisher status_;
   std::unique_ptr<transport::Replier<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>>
       replier_;

@@ -1,6 +1,6 @@
 #pragma once
-// Learner service: hosts policies and answers, in batches, every Observation addressed to the
-// "learner" actor whose behaviour it hosts. Learners (learn::HostedLearner, by name from
+// Learner service: hosts policies and answers, in batches, every observation row on the
+// "learner" actor's topic whose behaviour it hosts, with one ActionBatch per simulator. Learners (learn::HostedLearner, by name from
 // learn::Learners()) are built when the service starts; hand-coded controllers on first use,
 // calibrated for the scenario of the env's EpisodeCommand. Actions are computed in the DDS
 // callback that delivers the observations, for all of them at once; rows beyond a learner's
@@ -26,6 +26,7 @@
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/msg/experiencePubSubTypes.h"
 #include "pursuit/msg/learnerPubSubTypes.h"
+#include "pursuit/services/action_batches.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/service.hpp"
 #include "pursuit/services/status_board.hpp"
@@ -55,18 +56,20 @@ class LearnerService final : public Service {
   struct Hosted {
     std::unique_ptr<learn::HostedLearner> learner;
     bool on_policy = false;
-    std::vector<msg::Observation> held;  // guarded by mutex_
+    std::vector<PendingObservation> held;  // guarded by mutex_
     std::atomic<uint64_t> held_count{0};
     std::thread worker;
   };
 
   void OnCommand(msg::EpisodeCommand&& command);
-  void OnObservations(std::vector<msg::Observation>&& batch);
+  void OnObservations(std::vector<msg::ObservationBatch>&& batches);
   void OnExperience(msg::Experience&& experience);
   // Called with mutex_ held.
-  void ActOn(std::vector<msg::Observation>& batch);
-  void ActLearner(Hosted& hosted, const std::vector<const msg::Observation*>& rows);
-  void ActPolicy(learn::Policy& policy, const std::vector<const msg::Observation*>& rows);
+  void ActOn(std::vector<PendingObservation>& rows);
+  void ActLearner(Hosted& hosted, const std::vector<const PendingObservation*>& rows,
+                  ActionBatches& out);
+  void ActPolicy(learn::Policy& policy, const std::vector<const PendingObservation*>& rows,
+                 ActionBatches& out);
   void ReleaseHeld(Hosted& hosted);
   learn::Policy& PolicyFor(const std::string& behaviour, const std::string& calibration_key,
                            const msg::EpisodeCommand& command);
@@ -88,7 +91,7 @@ class LearnerService final : public Service {
   // env id -> the command of the episode running there (behaviour and scenario)
   std::map<uint32_t, msg::EpisodeCommand> commands_;
   std::map<std::string, std::unique_ptr<learn::Policy>> policies_;  // by behaviour + scenario
-  std::vector<msg::Observation> waiting_;  // observations that arrived before their command
+  std::vector<PendingObservation> waiting_;  // observations that arrived before their command
   // (episode, attempt, step) of the transitions received: a second copy is counted, not used.
   coord::TransitionLedger seen_transitions_;
   // Guards commands_, policies_, waiting_, held rows and seen_transitions_ across DDS callbacks.
@@ -100,10 +103,10 @@ class LearnerService final : public Service {
   std::atomic<uint64_t> duplicate_transitions_{0};
   // Where its checkpoints were trained (experiment and scenario), for their descriptions.
   learn::CheckpointDescription origin_;
-  transport::Writer<msg::ActionPubSubType> actions_out_;
+  transport::RoutedWriters<msg::ActionBatchPubSubType> actions_out_;
   // Made last in the constructor, once the learners exist, and reset first in the destructor.
   std::unique_ptr<transport::Reader<msg::EpisodeCommandPubSubType>> command_reader_;
-  std::unique_ptr<transport::Reader<msg::ObservationPubSubType>> observation_reader_;
+  std::unique_ptr<transport::Reader<msg::ObservationBatchPubSubType>> observation_reader_;
   std::unique_ptr<transport::Reader<msg::ExperiencePubSubType>> experience_reader_;
   std::unique_ptr<StatusPublisher> status_;
   std::unique_ptr<

@@ -1,11 +1,14 @@
 #pragma once
-// Simulator service: runs `slots` environments in lock-step. An EpisodeCommand addressed to one
-// of its slots resets that slot's env and publishes frame 0; each Action for the step the slot
-// waits on advances it one control step and publishes the Reward of that action and the next
-// SensorFrame (the last one marked terminal). Invalid actions (wrong size, NaN, infinite) are
+// Simulator service: runs `slots` environments and publishes one SensorBatch per step for all of
+// them (DESIGN.md §4). An EpisodeCommand addressed to one of its slots resets that slot's env;
+// each ActionBatch (on this simulator's own topic) advances every slot it has a row for by one
+// control step. Every row that follows a step carries that step's reward and executed action; the
+// last row of an episode is marked terminal. Invalid actions (wrong size, NaN, infinite) are
 // rejected and counted, and end their episode with an error status; the service keeps running.
-// Work runs in the DDS callbacks that deliver commands and actions (no extra thread hand-off).
-
+//
+// Lock-step is kept on purpose: a slot reset while others wait for their actions joins the batch
+// that those actions produce (after at most kResetHoldS), so the number of samples per step does
+// not grow with the number of slots whose episodes started at different times.
 #include <atomic>
 #include <map>
 #include <memory>
@@ -32,6 +35,9 @@ class SimulatorService final : public Service {
   void Run() override;
   const std::string& Id() const { return id_; }
 
+  // Longest a reset slot's first row waits for the other slots' step (seconds).
+  static constexpr double kResetHoldS = 0.02;
+
  private:
   struct Slot {
     bool active = false;
@@ -40,32 +46,43 @@ class SimulatorService final : public Service {
     uint32_t attempt = 0;
     std::string behaviour;
     std::string actor;
+    std::string owner;
     std::string env_key;  // scenario + overrides the env was built for
     std::unique_ptr<sim::Env> env;
     std::string robot;  // "head" or "snake", sent with every frame
+    bool record_image = false;
+    bool awaiting_action = false;  // its last row was published and asked for an action
   };
 
+  void OnCommands(std::vector<msg::EpisodeCommand>&& commands);
   void OnCommand(const msg::EpisodeCommand& command);
-  void OnAction(const msg::Action& action);
-  void PublishFrame(Slot& slot, bool terminal);
-  void PublishReward(const Slot& slot, uint32_t step, const sim::StepOutcome& outcome,
-                     uint32_t status, const std::string& detail);
+  void OnActions(std::vector<msg::ActionBatch>&& batches);
+  void OnAction(const msg::ActionRow& action);
+  // Queues the slot's current reading (and the result of the step that led to it) for the next
+  // batch; a row without a reading for an episode that ended in an error.
+  void QueueRow(Slot& slot, bool terminal, msg::StepResult result);
+  void QueueFailure(const msg::EpisodeCommand& command, msg::StepResult result);
+  // Publishes the queued rows as one SensorBatch (nothing when none are queued).
+  void Publish();
+  bool AnySlotAwaitsAction() const;
   Counters CountersNow() const;
 
   std::string id_;
   SimulatorOptions options_;
   std::vector<Slot> slots_;
-  std::mutex mutex_;  // slots_ are touched by the command and the action callbacks
+  std::mutex mutex_;  // slots_ and pending_ are touched by the callbacks and Run()
+  msg::SensorBatch pending_;
+  double pending_since_s_ = 0.0;  // when the oldest queued row was queued
   LatencyRecorder latency_;
   std::atomic<uint64_t> steps_{0};
   std::atomic<uint64_t> episodes_{0};
   std::atomic<uint64_t> rejected_actions_{0};
   std::atomic<uint64_t> stale_actions_{0};
   std::atomic<uint64_t> failed_commands_{0};
-  transport::Writer<msg::SensorFramePubSubType> frames_;
-  transport::Writer<msg::RewardPubSubType> rewards_;
+  std::atomic<uint64_t> batches_{0};
+  transport::Writer<msg::SensorBatchPubSubType> sensors_;
   transport::Reader<msg::EpisodeCommandPubSubType> commands_;
-  transport::Reader<msg::ActionPubSubType> actions_;
+  transport::Reader<msg::ActionBatchPubSubType> actions_;
   StatusPublisher status_;
 };
 

@@ -1,0 +1,99 @@
+#pragma once
+// Writers of one message type to many receivers, each receiver on its own topic
+// (`prefix` + route, e.g. pursuit/action_batch/<simulator id>): a receiver is sent only the
+// samples meant for it, instead of every sample of the domain to filter (DESIGN.md §4).
+//
+// A route's writer is created the first time something is written to it and lives as long as
+// this object. Writes come from DDS callbacks, where Fast DDS must not create entities (doing so
+// stalled the participant: heartbeats stopped and peers were declared gone), so a new route's
+// writer is made on this object's own thread, and samples for it wait there until it exists. The
+// topic's QoS is kRouted, transient-local, so the first samples also wait in the writer for the
+// receiver's reader to match instead of being lost.
+
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "pursuit/transport/writer.hpp"
+
+namespace pursuit::transport {
+
+template <typename PubSubT>
+class RoutedWriters {
+ public:
+  using Sample = typename PubSubT::type;
+
+  RoutedWriters(Participant& participant, std::string prefix)
+      : participant_(participant), prefix_(std::move(prefix)), maker_([this] { MakeWriters(); }) {}
+  ~RoutedWriters() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    maker_.join();
+  }
+  RoutedWriters(const RoutedWriters&) = delete;
+  RoutedWriters& operator=(const RoutedWriters&) = delete;
+
+  void Write(const std::string& route, const Sample& sample) {
+    Writer<PubSubT>* writer = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = writers_.find(route);
+      if (it == writers_.end()) {
+        waiting_.emplace_back(route, sample);  // in order, behind any others of this route
+        wake_.notify_one();
+        return;
+      }
+      writer = it->second.get();
+    }
+    writer->Write(sample);  // writers are never removed while this object lives
+  }
+
+  size_t Routes() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return writers_.size();
+  }
+
+ private:
+  void MakeWriters() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return stopping_ || !waiting_.empty(); });
+      if (stopping_) return;
+      const std::string route = waiting_.front().first;
+      lock.unlock();
+      auto made = std::make_unique<Writer<PubSubT>>(participant_, prefix_ + route,
+                                                    Purpose::kRouted);
+      lock.lock();
+      // The route's waiting samples go out in order before it is listed, so that a Write of
+      // this route from now on comes after them.
+      for (auto it = waiting_.begin(); it != waiting_.end();) {
+        if (it->first == route) {
+          made->Write(it->second);
+          it = waiting_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+      writers_.emplace(route, std::move(made));
+    }
+  }
+
+  Participant& participant_;
+  std::string prefix_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::map<std::string, std::unique_ptr<Writer<PubSubT>>> writers_;
+  std::deque<std::pair<std::string, Sample>> waiting_;
+  std::thread maker_;  // last: started once everything it uses exists
+};
+
+}  // namespace pursuit::transport
