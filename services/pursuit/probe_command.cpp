@@ -1,3 +1,4 @@
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 
@@ -5,6 +6,7 @@
 #include "help_text.hpp"
 #include "pursuit/coord/run_directory.hpp"
 #include "pursuit/core/atomic_file.hpp"
+#include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/eval/plot.hpp"
@@ -56,6 +58,11 @@ int RunProbe(ProbeArgs& args) {
     const auto parent = std::filesystem::path(out).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
     const int domain = args.attach || args.domain_given ? args.flags.domain : PrivateDomain();
+    std::atomic<bool> stop{false};
+    services::HandleStopSignals([&] {
+      std::fprintf(stderr, "\npursuit probe: stopping\n");
+      stop = true;
+    });
     std::vector<services::ChildProcess> children;
     if (!args.attach) {
       services::LocalServices local;
@@ -67,15 +74,28 @@ int RunProbe(ProbeArgs& args) {
     transport::Participant participant({domain, "pursuit-probe"});
     transport::Requester<msg::ProbeRequestPubSubType, msg::EvalReportPubSubType> requester(
         participant, services::topics::kProbeService, services::MakeServiceId("probe-client"));
-    if (!requester.WaitForService(std::chrono::seconds(30))) {
-      throw std::runtime_error("no evaluator answers probes on DDS domain " +
-                               std::to_string(domain));
+    // Waits in slices of 100 ms, so that a stop ends the command at once, nothing stored.
+    const auto stopped = [&] {
+      if (!stop) return false;
+      std::fprintf(stderr, "pursuit probe: stopped; nothing stored\n");
+      for (auto& c : children) c.Stop();
+      return true;
+    };
+    const double until = core::MonotonicSeconds() + 30.0;
+    while (!requester.WaitForService(std::chrono::milliseconds(100))) {
+      if (stopped()) return 130;
+      if (core::MonotonicSeconds() > until) {
+        throw std::runtime_error("no evaluator answers probes on DDS domain " +
+                                 std::to_string(domain));
+      }
     }
     msg::ProbeRequest request;
     request.policy(args.policy);
     request.probe(args.probe);
     request.scenario_yaml(overrides);
-    const auto reply = requester.Call(request, std::chrono::seconds(60));
+    const auto reply =
+        requester.Call(request, std::chrono::seconds(60), [&stop] { return stop.load(); });
+    if (stopped()) return 130;
     if (!reply) throw std::runtime_error("the evaluator did not answer the probe in time");
     if (reply->status() != 0) throw core::UsageError(reply->error());
     const nlohmann::json result = nlohmann::json::parse(reply->result_json());

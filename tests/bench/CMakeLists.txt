@@ -3,6 +3,12 @@ add_executable(pursuit_head_pipeline_bench head_pipeline_bench.cpp)
 target_link_libraries(pursuit_head_pipeline_bench PRIVATE pursuit::services pursuit::warnings)
 add_dependencies(pursuit_head_pipeline_bench pursuit)
 
+# Evaluation soak: the same evaluation request N times in a row to the same services.
+add_executable(pursuit_eval_soak_bench eval_soak_bench.cpp)
+target_link_libraries(pursuit_eval_soak_bench PRIVATE pursuit::services CLI11::CLI11
+  pursuit::warnings)
+add_dependencies(pursuit_eval_soak_bench pursuit)
+
 # PPO learner: one Update with Table 5.1 shapes, single and batched policy forward passes.
 add_executable(pursuit_ppo_bench ppo_bench.cpp)
 target_link_libraries(pursuit_ppo_bench PRIVATE pursuit::learn benchmark::benchmark

@@ -1,8 +1,14 @@
-// More envs than Fast DDS's default resource limits allow (10 instances per topic): 16 envs on 4
-// simulator processes run a training run with no stalled episode and none run again (issue:
-// many envs, fast and steady). Domain 216.
+// Many envs, fast and steady (issue 14). More envs than Fast DDS's default resource limits allow
+// (10 instances per topic): 16 envs on 4 simulator processes run a training run with no stalled
+// episode and none run again (domain 216). Request after request: the same evaluation sent ten
+// times in a row to the same services gets the same answer each time, none waiting out a lease
+// (before the batched hot path, a second request could crawl for minutes; domain 223). The long
+// version, with timings, is tests/bench/eval_soak_bench.cpp.
 #include <gtest/gtest.h>
 
+#include "pursuit/services/child_process.hpp"
+#include "pursuit/services/coordinator.hpp"
+#include "pursuit/services/status_board.hpp"
 #include "test_support.hpp"
 
 namespace pursuit::testing {
@@ -23,6 +29,33 @@ TEST(Scale, SixteenEnvsOnFourSimulatorsRunWithoutAStall) {
   // A stalled env's episode would have been re-run elsewhere after its lease.
   EXPECT_EQ(t["retried_attempts"], 0) << t.dump();
   EXPECT_EQ(t["received_by_learners"], t["published"]);
+}
+
+TEST(Scale, TenEvaluationRequestsInARowToTheSameServicesGiveTheSameAnswer) {
+  const int domain = 223;
+  services::LocalServices local;
+  local.simulators = 2;
+  local.slots = 2;
+  local.learner = false;
+  auto children = services::StartLocalServices(local, domain, FreshDir("soak-logs"), "warn");
+  transport::Participant participant({domain, "soak-test"});
+  services::PeerDirectory peers(participant);
+  services::WaitForServices(peers, {"simulator", "perception", "evaluator"}, 60.0);
+  nlohmann::json first;
+  for (int i = 0; i < 10; ++i) {
+    // 10 s is far beyond the 4 episodes' work (about 0.3 s here) but short of the evaluator's
+    // 15 s lease: a request with a stalled episode fails.
+    nlohmann::json answer = services::RequestEvaluation(
+        participant, "soak-test", "tpm", "head/swing", "episode_s: 4.0", 4, 1, 7, 10.0);
+    answer.erase("trace");
+    EXPECT_EQ(answer["failed_episodes"], 0) << "request " << i;
+    if (i == 0) {
+      first = answer;
+    } else {
+      EXPECT_EQ(answer, first) << "request " << i;
+    }
+  }
+  for (auto& c : children) c.Stop();
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Stop means stop (issue: many envs, fast and steady): SIGINT in the training, in the final
-// evaluation and in `pursuit eval` ends the command within 3 s with exit status 130, stops the
-// services it started, and a run's report.json says it was interrupted and where. Domains
-// 219-221.
+// evaluation, in `pursuit eval` and in `pursuit probe` ends the command within 3 s with exit
+// status 130, stops the services it started, and a run's report.json says it was interrupted and
+// where. Domains 219-222.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -87,6 +87,27 @@ TEST(Stop, SigintInPursuitEvalEndsItWithin3Seconds) {
   EXPECT_EQ(rc, 130) << ReadText(log);
   EXPECT_LT(s, 3.0) << ReadText(log);
   EXPECT_FALSE(std::filesystem::exists(out));  // nothing half-written
+}
+
+TEST(Stop, SigintInPursuitProbeEndsItWithin3Seconds) {
+  const std::string dir = FreshDir("stop-probe");
+  std::filesystem::create_directories(dir);
+  const std::string out = dir + "/probe.json";
+  const std::string log = dir + "-probe.log";
+  std::filesystem::remove(log);
+  // Attached to a domain with no evaluator, the probe waits for one (up to 30 s).
+  ChildProcess probe({Bin("pursuit"), "probe", "--policy", "tpm", "--probe", "joint-position",
+                      "--attach", "--domain", "222", "--out", out, "--log-level", "info"},
+                     log);
+  int rc = 0;
+  const auto started = std::chrono::steady_clock::now();
+  const double s = SecondsToStop(
+      probe,
+      [&] { return std::chrono::steady_clock::now() - started > std::chrono::seconds(2); }, rc);
+  EXPECT_EQ(rc, 130) << ReadText(log);
+  EXPECT_LT(s, 3.0) << ReadText(log);
+  EXPECT_NE(ReadText(log).find("nothing stored"), std::string::npos) << ReadText(log);
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace
