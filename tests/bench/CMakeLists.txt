@@ -9,6 +9,12 @@ target_link_libraries(pursuit_eval_soak_bench PRIVATE pursuit::services CLI11::C
   pursuit::warnings)
 add_dependencies(pursuit_eval_soak_bench pursuit)
 
+# Soak under load: a long run with bursts of load beside it (a CPU hog, a second training run).
+add_executable(pursuit_load_soak_bench load_soak_bench.cpp)
+target_link_libraries(pursuit_load_soak_bench PRIVATE pursuit::services CLI11::CLI11
+  pursuit::warnings)
+add_dependencies(pursuit_load_soak_bench pursuit)
+
 # PPO learner: one Update with Table 5.1 shapes, single and batched policy forward passes.
 add_executable(pursuit_ppo_bench ppo_bench.cpp)
 target_link_libraries(pursuit_ppo_bench PRIVATE pursuit::learn benchmark::benchmark

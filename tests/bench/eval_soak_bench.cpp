@@ -74,7 +74,13 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain");
   CLI11_PARSE(app, argc, argv);
   pursuit::core::SetupLogging("warn");
-  const std::vector<double> s = RequestSeconds(o);
+  std::vector<double> s;
+  try {
+    s = RequestSeconds(o);
+  } catch (const std::exception& e) {  // caught, so that the services it started are stopped
+    std::fprintf(stderr, "pursuit_eval_soak_bench: %s\n", e.what());
+    return 1;
+  }
   std::vector<double> sorted = s;
   std::sort(sorted.begin(), sorted.end());
   std::printf("%d requests of %d %s episodes (%s), %d simulator(s) x %d slot(s)\n", o.requests,

@@ -26,6 +26,7 @@
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/services/topics.hpp"
 #include "pursuit/robots/head/head_env.hpp"
+#include "process_cpu.hpp"
 
 namespace {
 
@@ -79,6 +80,7 @@ struct PipelineResult {
   double steps_per_s = 0.0;
   double p50_us = 0.0;
   double p99_us = 0.0;
+  double service_cpu_us_per_step = 0.0;  // user + system CPU of the service processes
 };
 
 PipelineResult Pipeline(int episodes, int simulators, int slots, uint64_t run_seed, int domain) {
@@ -103,11 +105,14 @@ PipelineResult Pipeline(int episodes, int simulators, int slots, uint64_t run_se
   }
   long steps = 0;
   const std::atomic<bool> stop{false};
+  const double cpu_before = bench::CpuSeconds(children);
   const core::Stopwatch watch;
   runner.Run(specs, [&](coord::CompletedEpisode&& e) { steps += static_cast<long>(e.transitions.size()); },
              stop);
   PipelineResult r;
   r.steps_per_s = static_cast<double>(steps) / watch.Seconds();
+  r.service_cpu_us_per_step =
+      (bench::CpuSeconds(children) - cpu_before) * 1e6 / static_cast<double>(std::max(1L, steps));
   std::this_thread::sleep_for(std::chrono::milliseconds(600));  // one more heartbeat
   double n = 0;
   for (const auto& s : peers.Live("simulator")) {
@@ -136,7 +141,13 @@ int main(int argc, char** argv) {
   pursuit::core::SetupLogging("warn");
   const int envs = simulators * slots;
   const double in_process = InProcessStepsPerSecond(episodes, envs, 7);
-  const PipelineResult pipe = Pipeline(episodes, simulators, slots, 7, domain);
+  PipelineResult pipe;
+  try {
+    pipe = Pipeline(episodes, simulators, slots, 7, domain);
+  } catch (const std::exception& e) {  // caught, so that the services it started are stopped
+    std::fprintf(stderr, "pursuit_head_pipeline_bench: %s\n", e.what());
+    return 1;
+  }
   std::printf("episodes %d x 180 steps, %d simulator(s) x %d slot(s), controller tpm\n", episodes,
               simulators, slots);
   std::printf("in-process (1 thread):  %8.0f steps/s\n", in_process);
@@ -144,5 +155,10 @@ int main(int argc, char** argv) {
               pipe.steps_per_s / in_process);
   std::printf("control-step latency:   p50 %.0f us, p99 %.0f us (SensorBatch -> ActionBatch)\n",
               pipe.p50_us, pipe.p99_us);
+  // The in-process loop does the same useful work on one busy thread: what the services use
+  // beyond it per step is the pipeline's overhead (DDS, serialising, waking threads).
+  const double useful_us = 1e6 / in_process;
+  std::printf("CPU per step:           services %.0f us, in-process %.0f us, overhead %.0f us\n",
+              pipe.service_cpu_us_per_step, useful_us, pipe.service_cpu_us_per_step - useful_us);
   return 0;
 }

@@ -7,7 +7,7 @@ namespace pursuit::services {
 void AppendRowsToAnswer(const msg::ObservationBatch& batch, std::vector<PendingObservation>& out) {
   for (const auto& row : batch.rows()) {
     if (row.terminal() || !row.has_features()) continue;
-    out.push_back({batch.simulator_id(), batch.frame_publish_ns(), row});
+    out.push_back({batch.simulator_id(), batch.frame_publish_ns(), row, 0.0});
   }
 }
 

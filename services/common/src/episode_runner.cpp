@@ -21,7 +21,6 @@ EpisodeRunner::EpisodeRunner(transport::Participant& participant, const PeerDire
     : peers_(peers),
       options_(std::move(options)),
       counters_{.max_policy_version = options_.version_floor},
-      owner_(NewOwnerId()),
       commands_(participant, topics::kEpisodeCommand, Purpose::kControl),
       observations_(participant, topics::ObservationTopic(options_.actor), Purpose::kRouted,
                     [this](msg::ObservationBatch&& b) {
@@ -115,6 +114,10 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
   // Rows are queued only while a run is on: those that come between runs are of episodes no
   // longer open.
   WaitForCommandReaders();
+  // A new owner per run: rows of an earlier run's episodes (a run restarted after its learner was
+  // lost reuses episode ids and attempt numbers) are stale here and to a learner that gets them
+  // late, from its topic's history.
+  owner_ = NewOwnerId();
   events_.Drain();
   running_ = true;
   struct NotRunning {

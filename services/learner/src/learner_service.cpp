@@ -233,11 +233,17 @@ void LearnerService::ActOn(std::vector<PendingObservation>& batch) {
   for (auto& [name, rows] : by_learner) ActLearner(learners_.at(name), rows, out);
   for (auto& [key, rows] : by_policy) ActPolicy(*policy_of.at(key), rows, out);
   actions_ += out.Send();
-  // Observations whose command has not arrived yet wait for it (bounded: stale ones of other
-  // runs must not pile up). Appended, not assigned: ActOn also runs for released held rows while
-  // others wait.
+  // Observations whose command has not arrived yet wait for it, a little while: a command comes
+  // within milliseconds of its episode's first row, and rows that never meet theirs (another
+  // run's, replayed from the topic's history to a restarted learner) must not pile up. Bounded
+  // too. Appended, not assigned: ActOn also runs for released held rows while others wait.
+  constexpr double kMaxWaitS = 5.0;
+  const double now = core::MonotonicSeconds();
+  for (auto& o : still_waiting) {
+    if (o.received_s == 0.0) o.received_s = now;
+    if (now - o.received_s < kMaxWaitS) waiting_.push_back(std::move(o));
+  }
   constexpr size_t kMaxWaiting = 4096;
-  for (auto& o : still_waiting) waiting_.push_back(std::move(o));
   if (waiting_.size() > kMaxWaiting) {
     waiting_.erase(waiting_.begin(), waiting_.end() - static_cast<ptrdiff_t>(kMaxWaiting));
   }

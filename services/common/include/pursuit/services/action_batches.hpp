@@ -17,6 +17,7 @@ struct PendingObservation {
   std::string simulator_id;
   int64_t frame_publish_ns = 0;
   msg::ObservationRow row;
+  double received_s = 0.0;  // when it began to wait for its episode's command (0: not yet)
 };
 
 // The rows of `batch` that ask for an action (not terminal, with features).

@@ -87,13 +87,13 @@ class EpisodeRunner {
   void HandOver(RunState& state, const OnEpisode& on_episode, const RunHooks& hooks);
   void Dispatch(const coord::Assignment& a, bool stop = false);
 
-  // A name no other runner has, put into the commands of its episodes; their rows carry it back.
+  // A name no other run has, put into the commands of its episodes; their rows carry it back.
   static std::string NewOwnerId();
 
   const PeerDirectory& peers_;
   RunnerOptions options_;
   RunnerCounters counters_;
-  const std::string owner_;
+  std::string owner_;  // the current run's
   uint64_t foreign_rows_ = 0;
   std::set<std::string> known_simulators_;
   std::vector<coord::EpisodeKey> lost_attempts_;

@@ -1,0 +1,228 @@
+// Soak under load: head/swing episodes (TPM, acted on by the learner service) run without a break
+// on M simulators x S slots for --seconds, while bursts of load come and go beside them: every
+// --burst-every seconds, for --burst-s seconds, either a CPU hog (one busy process per core) or a
+// second `pursuit train` run on another domain (started, then stopped with SIGINT). Steps/s is
+// sampled every second. For each burst it prints the steps/s during it and how long after its
+// end the rate was back to 90 % of the unloaded rate (the median of the seconds before the first
+// burst); and each service's CPU share before the first burst and over the last burst-free
+// interval, so that a service left busier than it was shows.
+//
+//   build/bin/pursuit_load_soak_bench [--seconds 600] [--burst-every 60] [--burst-s 15]
+//                                     [--simulators 2] [--slots 2]
+#include <CLI/CLI.hpp>
+
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+#include <vector>
+
+#include "process_cpu.hpp"
+#include "pursuit/core/clock.hpp"
+#include "pursuit/core/logging.hpp"
+#include "pursuit/core/seeding.hpp"
+#include "pursuit/services/child_process.hpp"
+#include "pursuit/services/coordinator.hpp"
+#include "pursuit/services/episode_runner.hpp"
+#include "pursuit/services/status_board.hpp"
+#include "pursuit/services/topics.hpp"
+
+namespace {
+
+using namespace pursuit;
+
+struct SoakOptions {
+  double seconds = 600;
+  double burst_every = 60;
+  double burst_s = 15;
+  int simulators = 2;
+  int slots = 2;
+  int domain = 193;
+  std::string experiment = "deploy/experiments/head-tpm.yaml";  // the second run's
+};
+
+// One burst of load beside the soak: busy processes, or a second training run.
+class Burst {
+ public:
+  Burst(int index, const SoakOptions& o, const std::string& logs) {
+    if (index % 2 == 0) {
+      kind_ = "cpu hog";
+      const unsigned cores = std::max(1U, std::thread::hardware_concurrency());
+      for (unsigned i = 0; i < cores; ++i) {
+        load_.emplace_back(std::vector<std::string>{"/bin/sh", "-c", "while :; do :; done"},
+                           logs + "/hog.log");
+      }
+    } else {
+      kind_ = "second run";
+      const std::string out = logs + "/second-run-" + std::to_string(index);
+      std::filesystem::remove_all(out);
+      load_.emplace_back(
+          std::vector<std::string>{services::ExecutableDirectory() + "/pursuit", "train",
+                                   o.experiment, "--out", out, "--domain",
+                                   std::to_string(o.domain + 1), "--set", "train.episodes=400",
+                                   "--log-level", "warn"},
+          out + ".log");
+    }
+  }
+  ~Burst() {
+    for (auto& p : load_) {
+      p.Signal(SIGINT);  // a run stops as a user would stop it; the hog ends on it too
+      p.Stop(5.0);
+    }
+  }
+  const std::string& Kind() const { return kind_; }
+
+ private:
+  std::string kind_;
+  std::vector<services::ChildProcess> load_;
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct ServiceCpu {
+  std::vector<double> at;  // CPU seconds per child at one instant
+  double when = 0.0;
+};
+
+ServiceCpu Sample(const std::vector<services::ChildProcess>& children) {
+  ServiceCpu s;
+  s.when = core::MonotonicSeconds();
+  for (const auto& c : children) s.at.push_back(bench::CpuSeconds(c.Pid()));
+  return s;
+}
+
+int Soak(const SoakOptions& o) {
+  const std::string logs = std::filesystem::temp_directory_path() / "pursuit-load-soak";
+  std::filesystem::create_directories(logs);
+  services::LocalServices local;
+  local.simulators = o.simulators;
+  local.slots = o.slots;
+  local.evaluator = false;
+  auto children = services::StartLocalServices(local, o.domain, logs, "warn");
+  transport::Participant participant({o.domain, "load-soak-bench"});
+  services::PeerDirectory peers(participant);
+  services::WaitForServices(peers, {"simulator", "perception", "learner"}, 30.0);
+  while (static_cast<int>(peers.Live("simulator").size()) < o.simulators) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  services::EpisodeRunner runner(participant, peers,
+                                 services::RunnerOptions{services::topics::kLearnerActor, 15.0});
+  // More episodes than the soak can run; it ends by time.
+  std::vector<coord::EpisodeSpec> specs;
+  const int episodes = static_cast<int>(o.seconds * 6000.0 / 180.0) + 16;
+  for (int i = 0; i < episodes; ++i) {
+    specs.push_back({static_cast<uint64_t>(i), core::EpisodeSeed(7, static_cast<uint64_t>(i)),
+                     "head/swing", "", "tpm"});
+  }
+  std::atomic<long> steps{0};
+  const double start = core::MonotonicSeconds();
+  services::RunHooks hooks;
+  hooks.on_transitions = [&](std::vector<coord::Transition>&& t) {
+    steps += static_cast<long>(t.size());
+  };
+  hooks.enough = [&] { return core::MonotonicSeconds() - start > o.seconds; };
+  const std::atomic<bool> stop{false};
+  std::thread soak([&] { runner.Run(specs, [](coord::CompletedEpisode&&) {}, stop, hooks); });
+
+  std::vector<double> rate;  // steps in second i
+  std::vector<int> burst_of;  // -1 outside bursts
+  std::unique_ptr<Burst> burst;
+  int bursts = 0;
+  long last = 0;
+  const ServiceCpu unloaded_from = Sample(children);
+  ServiceCpu unloaded_to;
+  ServiceCpu quiet_from;
+  for (int second = 1; second <= static_cast<int>(o.seconds); ++second) {
+    const double t = static_cast<double>(second);
+    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(start + t))));
+    const long now = steps.load();
+    rate.push_back(static_cast<double>(now - last));
+    last = now;
+    burst_of.push_back(burst ? bursts - 1 : -1);
+    const double in_period = std::fmod(t, o.burst_every);
+    if (!burst && t >= o.burst_every && in_period < 1.0 && t + o.burst_s < o.seconds) {
+      if (bursts == 0) unloaded_to = Sample(children);
+      burst = std::make_unique<Burst>(bursts++, o, logs);
+      std::printf("%4d s: burst %d (%s) starts\n", second, bursts, burst->Kind().c_str());
+    } else if (burst && in_period >= o.burst_s) {
+      burst.reset();
+      quiet_from = Sample(children);
+      std::printf("%4d s: burst %d ends\n", second, bursts);
+    }
+    std::fflush(stdout);
+  }
+  soak.join();
+  const ServiceCpu quiet_to = Sample(children);
+
+  // The unloaded rate: the seconds before the first burst, the first 5 (start-up) left out.
+  const size_t first_burst = static_cast<size_t>(std::min(o.burst_every, o.seconds));
+  const double unloaded =
+      Median(std::vector<double>(rate.begin() + std::min<size_t>(5, first_burst),
+                                 rate.begin() + static_cast<long>(first_burst) - 1));
+  std::printf("\nunloaded: %.0f steps/s (median over seconds 5-%zu)\n", unloaded, first_burst);
+  for (int b = 0; b < bursts; ++b) {
+    std::vector<double> during;
+    size_t end = 0;
+    for (size_t i = 0; i < burst_of.size(); ++i) {
+      if (burst_of[i] == b) {
+        during.push_back(rate[i]);
+        end = i + 1;
+      }
+    }
+    size_t back = end;
+    while (back < rate.size() && rate[back] < 0.9 * unloaded) ++back;
+    std::printf("burst %d (%s): %.0f steps/s during it; back to 90 %% %s\n", b + 1,
+                b % 2 == 0 ? "cpu hog" : "second run", Median(during),
+                back < rate.size() ? (std::to_string(back - end) + " s after its end").c_str()
+                                   : "never within the soak");
+  }
+  const auto commands = services::LocalServiceCommands(local, o.domain, logs, "warn");
+  std::printf("\nservice CPU share, before the first burst -> after the last one:\n");
+  for (size_t i = 0; i < children.size(); ++i) {
+    const double before = (unloaded_to.at[i] - unloaded_from.at[i]) /
+                          std::max(1e-9, unloaded_to.when - unloaded_from.when);
+    const double after = (quiet_to.at[i] - quiet_from.at[i]) /
+                         std::max(1e-9, quiet_to.when - quiet_from.when);
+    std::printf("  %-12s %5.1f %% -> %5.1f %%\n", commands[i].name.c_str(), 100 * before,
+                100 * after);
+  }
+  for (auto& c : children) c.Stop();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pursuit_load_soak_bench: steps/s of a long run with bursts of load beside it"};
+  SoakOptions o;
+  app.add_option("--seconds", o.seconds, "length of the soak");
+  app.add_option("--burst-every", o.burst_every, "seconds from one burst's start to the next");
+  app.add_option("--burst-s", o.burst_s, "length of a burst");
+  app.add_option("--simulators", o.simulators, "simulator processes");
+  app.add_option("--slots", o.slots, "envs per simulator");
+  app.add_option("--domain", o.domain, "DDS domain (the second run uses the next one)");
+  app.add_option("--experiment", o.experiment, "experiment of the second run");
+  CLI11_PARSE(app, argc, argv);
+  if (o.burst_s >= o.burst_every || o.seconds < 2 * o.burst_every) {
+    std::fprintf(stderr, "pursuit_load_soak_bench: need --burst-s < --burst-every and "
+                         "--seconds >= 2 x --burst-every\n");
+    return 2;
+  }
+  pursuit::core::SetupLogging("warn");
+  try {
+    return Soak(o);
+  } catch (const std::exception& e) {  // caught, so that the services it started are stopped
+    std::fprintf(stderr, "pursuit_load_soak_bench: %s\n", e.what());
+    return 1;
+  }
+}
