@@ -9,15 +9,16 @@
 //
 //   build/bin/pursuit_load_soak_bench [--seconds 600] [--burst-every 60] [--burst-s 15]
 //                                     [--simulators 2] [--slots 2]
-#include <CLI/CLI.hpp>
-
 #include <signal.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -60,12 +61,11 @@ class Burst {
       kind_ = "second run";
       const std::string out = logs + "/second-run-" + std::to_string(index);
       std::filesystem::remove_all(out);
-      load_.emplace_back(
-          std::vector<std::string>{services::ExecutableDirectory() + "/pursuit", "train",
-                                   o.experiment, "--out", out, "--domain",
-                                   std::to_string(o.domain + 1), "--set", "train.episodes=400",
-                                   "--log-level", "warn"},
-          out + ".log");
+      load_.emplace_back(std::vector<std::string>{services::ExecutableDirectory() + "/pursuit",
+                                                  "train", o.experiment, "--out", out, "--domain",
+                                                  std::to_string(o.domain + 1), "--set",
+                                                  "train.episodes=400", "--log-level", "warn"},
+                         out + ".log");
     }
   }
   ~Burst() {
@@ -99,6 +99,84 @@ ServiceCpu Sample(const std::vector<services::ChildProcess>& children) {
   return s;
 }
 
+// What the soak saw: steps in each second, the burst each second fell in (-1: none), and the
+// services' CPU over the unloaded start and over the quiet end.
+struct SoakRecord {
+  std::vector<double> rate;
+  std::vector<int> burst_of;
+  std::vector<std::string> burst_kinds;
+  ServiceCpu unloaded_from, unloaded_to, quiet_from, quiet_to;
+};
+
+// Samples steps/s every second for the soak's length, starting and ending the bursts.
+SoakRecord Watch(const SoakOptions& o, const std::atomic<long>& steps, double start,
+                 const std::vector<services::ChildProcess>& children, const std::string& logs) {
+  SoakRecord r;
+  std::unique_ptr<Burst> burst;
+  long last = 0;
+  r.unloaded_from = Sample(children);
+  r.unloaded_to = r.unloaded_from;
+  for (int second = 1; second <= static_cast<int>(o.seconds); ++second) {
+    const double t = static_cast<double>(second);
+    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(start + t))));
+    const long now = steps.load();
+    r.rate.push_back(static_cast<double>(now - last));
+    last = now;
+    const int bursts = static_cast<int>(r.burst_kinds.size());
+    r.burst_of.push_back(burst ? bursts - 1 : -1);
+    const double in_period = std::fmod(t, o.burst_every);
+    if (!burst && t >= o.burst_every && in_period < 1.0 && t + o.burst_s < o.seconds) {
+      if (bursts == 0) r.unloaded_to = Sample(children);
+      burst = std::make_unique<Burst>(bursts, o, logs);
+      r.burst_kinds.push_back(burst->Kind());
+      std::printf("%4d s: burst %d (%s) starts\n", second, bursts + 1, burst->Kind().c_str());
+    } else if (burst && in_period >= o.burst_s) {
+      burst.reset();
+      r.quiet_from = Sample(children);
+      std::printf("%4d s: burst %d ends\n", second, bursts);
+    }
+    std::fflush(stdout);
+  }
+  r.quiet_to = Sample(children);
+  return r;
+}
+
+void Report(const SoakOptions& o, const SoakRecord& r,
+            const std::vector<services::ServiceCommand>& commands) {
+  // The unloaded rate: the seconds before the first burst, the first 5 (start-up) left out.
+  const size_t first_burst = static_cast<size_t>(std::min(o.burst_every, o.seconds));
+  const double unloaded =
+      Median(std::vector<double>(r.rate.begin() + std::min<size_t>(5, first_burst),
+                                 r.rate.begin() + static_cast<long>(first_burst) - 1));
+  std::printf("\nunloaded: %.0f steps/s (median over seconds 5-%zu)\n", unloaded, first_burst);
+  for (size_t b = 0; b < r.burst_kinds.size(); ++b) {
+    std::vector<double> during;
+    size_t end = 0;
+    for (size_t i = 0; i < r.burst_of.size(); ++i) {
+      if (r.burst_of[i] == static_cast<int>(b)) {
+        during.push_back(r.rate[i]);
+        end = i + 1;
+      }
+    }
+    size_t back = end;
+    while (back < r.rate.size() && r.rate[back] < 0.9 * unloaded) ++back;
+    const std::string when = back < r.rate.size() ? std::to_string(back - end) + " s after its end"
+                                                  : "never within the soak";
+    std::printf("burst %zu (%s): %.0f steps/s during it; back to 90 %% %s\n", b + 1,
+                r.burst_kinds[b].c_str(), Median(during), when.c_str());
+  }
+  const auto share = [](const ServiceCpu& from, const ServiceCpu& to, size_t i) {
+    return 100.0 * (to.at[i] - from.at[i]) / std::max(1e-9, to.when - from.when);
+  };
+  std::printf("\nservice CPU share, before the first burst -> after the last one:\n");
+  for (size_t i = 0; i < commands.size(); ++i) {
+    std::printf("  %-12s %5.1f %% -> %5.1f %%\n", commands[i].name.c_str(),
+                share(r.unloaded_from, r.unloaded_to, i), share(r.quiet_from, r.quiet_to, i));
+  }
+}
+
 int Soak(const SoakOptions& o) {
   const std::string logs = std::filesystem::temp_directory_path() / "pursuit-load-soak";
   std::filesystem::create_directories(logs);
@@ -130,72 +208,13 @@ int Soak(const SoakOptions& o) {
   };
   hooks.enough = [&] { return core::MonotonicSeconds() - start > o.seconds; };
   const std::atomic<bool> stop{false};
-  std::thread soak([&] { runner.Run(specs, [](coord::CompletedEpisode&&) {}, stop, hooks); });
-
-  std::vector<double> rate;  // steps in second i
-  std::vector<int> burst_of;  // -1 outside bursts
-  std::unique_ptr<Burst> burst;
-  int bursts = 0;
-  long last = 0;
-  const ServiceCpu unloaded_from = Sample(children);
-  ServiceCpu unloaded_to;
-  ServiceCpu quiet_from;
-  for (int second = 1; second <= static_cast<int>(o.seconds); ++second) {
-    const double t = static_cast<double>(second);
-    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(
-        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-            std::chrono::duration<double>(start + t))));
-    const long now = steps.load();
-    rate.push_back(static_cast<double>(now - last));
-    last = now;
-    burst_of.push_back(burst ? bursts - 1 : -1);
-    const double in_period = std::fmod(t, o.burst_every);
-    if (!burst && t >= o.burst_every && in_period < 1.0 && t + o.burst_s < o.seconds) {
-      if (bursts == 0) unloaded_to = Sample(children);
-      burst = std::make_unique<Burst>(bursts++, o, logs);
-      std::printf("%4d s: burst %d (%s) starts\n", second, bursts, burst->Kind().c_str());
-    } else if (burst && in_period >= o.burst_s) {
-      burst.reset();
-      quiet_from = Sample(children);
-      std::printf("%4d s: burst %d ends\n", second, bursts);
-    }
-    std::fflush(stdout);
-  }
+  std::thread soak([&] {
+    runner.Run(
+        specs, [](coord::CompletedEpisode&&) {}, stop, hooks);
+  });
+  const SoakRecord record = Watch(o, steps, start, children, logs);
   soak.join();
-  const ServiceCpu quiet_to = Sample(children);
-
-  // The unloaded rate: the seconds before the first burst, the first 5 (start-up) left out.
-  const size_t first_burst = static_cast<size_t>(std::min(o.burst_every, o.seconds));
-  const double unloaded =
-      Median(std::vector<double>(rate.begin() + std::min<size_t>(5, first_burst),
-                                 rate.begin() + static_cast<long>(first_burst) - 1));
-  std::printf("\nunloaded: %.0f steps/s (median over seconds 5-%zu)\n", unloaded, first_burst);
-  for (int b = 0; b < bursts; ++b) {
-    std::vector<double> during;
-    size_t end = 0;
-    for (size_t i = 0; i < burst_of.size(); ++i) {
-      if (burst_of[i] == b) {
-        during.push_back(rate[i]);
-        end = i + 1;
-      }
-    }
-    size_t back = end;
-    while (back < rate.size() && rate[back] < 0.9 * unloaded) ++back;
-    std::printf("burst %d (%s): %.0f steps/s during it; back to 90 %% %s\n", b + 1,
-                b % 2 == 0 ? "cpu hog" : "second run", Median(during),
-                back < rate.size() ? (std::to_string(back - end) + " s after its end").c_str()
-                                   : "never within the soak");
-  }
-  const auto commands = services::LocalServiceCommands(local, o.domain, logs, "warn");
-  std::printf("\nservice CPU share, before the first burst -> after the last one:\n");
-  for (size_t i = 0; i < children.size(); ++i) {
-    const double before = (unloaded_to.at[i] - unloaded_from.at[i]) /
-                          std::max(1e-9, unloaded_to.when - unloaded_from.when);
-    const double after = (quiet_to.at[i] - quiet_from.at[i]) /
-                         std::max(1e-9, quiet_to.when - quiet_from.when);
-    std::printf("  %-12s %5.1f %% -> %5.1f %%\n", commands[i].name.c_str(), 100 * before,
-                100 * after);
-  }
+  Report(o, record, services::LocalServiceCommands(local, o.domain, logs, "warn"));
   for (auto& c : children) c.Stop();
   return 0;
 }
@@ -214,8 +233,9 @@ int main(int argc, char** argv) {
   app.add_option("--experiment", o.experiment, "experiment of the second run");
   CLI11_PARSE(app, argc, argv);
   if (o.burst_s >= o.burst_every || o.seconds < 2 * o.burst_every) {
-    std::fprintf(stderr, "pursuit_load_soak_bench: need --burst-s < --burst-every and "
-                         "--seconds >= 2 x --burst-every\n");
+    std::fprintf(stderr,
+                 "pursuit_load_soak_bench: need --burst-s < --burst-every and "
+                 "--seconds >= 2 x --burst-every\n");
     return 2;
   }
   pursuit::core::SetupLogging("warn");

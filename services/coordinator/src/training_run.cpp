@@ -186,7 +186,10 @@ void TrainingRun::BetweenParts(uint64_t done_before_part) {
   }
   try {
     if (evaluate) {
-      eval_curve_.EvaluateAt(WriteCheckpoint(15.0).path(), tally_);  // it pays the debt too
+      const std::string checkpoint = WriteCheckpoint(15.0).path();  // it pays the debt too
+      EnterPhase("periodic evaluation");
+      eval_curve_.EvaluateAt(checkpoint, tally_);
+      EnterPhase("training");
     } else if (sync_replay_) {
       checkpoints_->Barrier();  // the learner pays its debt; the next batch acts after it
     }
