@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "local_pipeline.hpp"
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/services/child_process.hpp"
@@ -40,23 +41,17 @@ std::vector<double> RequestSeconds(const SoakOptions& o) {
   local.simulators = o.simulators;
   local.slots = o.slots;
   local.learner = false;
-  auto children = services::StartLocalServices(local, o.domain, logs, "warn");
-  transport::Participant participant({o.domain, "soak-bench"});
-  services::PeerDirectory peers(participant);
-  services::WaitForServices(peers, {"simulator", "perception", "evaluator"}, 30.0);
-  while (static_cast<int>(peers.Live("simulator").size()) < o.simulators) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  bench::LocalPipeline pipeline(local, o.domain, logs, "soak-bench",
+                                {"simulator", "perception", "evaluator"});
   std::vector<double> seconds;
   for (int i = 0; i < o.requests; ++i) {
     const core::Stopwatch watch;
-    services::RequestEvaluation(participant, "soak-bench", o.policy, o.scenario, "",
+    services::RequestEvaluation(pipeline.participant, "soak-bench", o.policy, o.scenario, "",
                                 static_cast<uint32_t>(o.episodes), 1, 7, 600.0);
     seconds.push_back(watch.Seconds());
     std::printf("request %2d: %6.2f s\n", i + 1, seconds.back());
     std::fflush(stdout);
   }
-  for (auto& c : children) c.Stop();
   return seconds;
 }
 

@@ -26,6 +26,7 @@
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/services/topics.hpp"
 #include "pursuit/robots/head/head_env.hpp"
+#include "local_pipeline.hpp"
 #include "process_cpu.hpp"
 
 namespace {
@@ -89,14 +90,10 @@ PipelineResult Pipeline(int episodes, int simulators, int slots, uint64_t run_se
   local.simulators = simulators;
   local.slots = slots;
   local.evaluator = false;
-  auto children = services::StartLocalServices(local, domain, logs, "warn");
-  transport::Participant participant({domain, "bench"});
-  services::PeerDirectory peers(participant);
-  services::WaitForServices(peers, {"simulator", "perception", "learner"}, 30.0);
-  while (static_cast<int>(peers.Live("simulator").size()) < simulators) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  services::EpisodeRunner runner(participant, peers,
+  bench::LocalPipeline pipeline(local, domain, logs, "bench",
+                                {"simulator", "perception", "learner"});
+  const auto& children = pipeline.children;
+  services::EpisodeRunner runner(pipeline.participant, pipeline.peers,
                                  services::RunnerOptions{services::topics::kLearnerActor, 15.0});
   std::vector<coord::EpisodeSpec> specs;
   for (int i = 0; i < episodes; ++i) {
@@ -115,13 +112,12 @@ PipelineResult Pipeline(int episodes, int simulators, int slots, uint64_t run_se
       (bench::CpuSeconds(children) - cpu_before) * 1e6 / static_cast<double>(std::max(1L, steps));
   std::this_thread::sleep_for(std::chrono::milliseconds(600));  // one more heartbeat
   double n = 0;
-  for (const auto& s : peers.Live("simulator")) {
+  for (const auto& s : pipeline.peers.Live("simulator")) {
     r.p50_us += services::CounterValue(s, "latency_p50_us", 0);
     r.p99_us = std::max(r.p99_us, services::CounterValue(s, "latency_p99_us", 0));
     n += 1;
   }
   if (n > 0) r.p50_us /= n;
-  for (auto& c : children) c.Stop();
   return r;
 }
 

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "local_pipeline.hpp"
 #include "process_cpu.hpp"
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/logging.hpp"
@@ -184,14 +185,9 @@ int Soak(const SoakOptions& o) {
   local.simulators = o.simulators;
   local.slots = o.slots;
   local.evaluator = false;
-  auto children = services::StartLocalServices(local, o.domain, logs, "warn");
-  transport::Participant participant({o.domain, "load-soak-bench"});
-  services::PeerDirectory peers(participant);
-  services::WaitForServices(peers, {"simulator", "perception", "learner"}, 30.0);
-  while (static_cast<int>(peers.Live("simulator").size()) < o.simulators) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  services::EpisodeRunner runner(participant, peers,
+  bench::LocalPipeline pipeline(local, o.domain, logs, "load-soak-bench",
+                                {"simulator", "perception", "learner"});
+  services::EpisodeRunner runner(pipeline.participant, pipeline.peers,
                                  services::RunnerOptions{services::topics::kLearnerActor, 15.0});
   // More episodes than the soak can run; it ends by time.
   std::vector<coord::EpisodeSpec> specs;
@@ -212,10 +208,9 @@ int Soak(const SoakOptions& o) {
     runner.Run(
         specs, [](coord::CompletedEpisode&&) {}, stop, hooks);
   });
-  const SoakRecord record = Watch(o, steps, start, children, logs);
+  const SoakRecord record = Watch(o, steps, start, pipeline.children, logs);
   soak.join();
   Report(o, record, services::LocalServiceCommands(local, o.domain, logs, "warn"));
-  for (auto& c : children) c.Stop();
   return 0;
 }
 
