@@ -31,13 +31,16 @@ std::vector<std::vector<double>> ReadCsv(const std::string& path) {
 
 TEST(PpoSnake, DirectAgentImprovesOverAFewIterations) {
   // 20 iterations left the mean action's return at 0.00-0.15 m (one CI failure at 0.00 against
-  // the untrained -0.19 m); 40 gave 3.1-6.4 m on 3 runs, so the margin below is wide.
-  constexpr int kIterations = 40;
+  // the untrained -0.19 m); 40 gave 0.56-6.4 m (2 of about 10 runs short of the margin, on 4
+  // evaluation episodes); 60, evaluated on 8 episodes, leaves the margin below wide.
+  constexpr int kIterations = 60;
+  constexpr int kEvalEpisodes = 8;
   const std::string out = FreshDir("ppo-snake");
   const auto train = RunCommand(
       Bin("pursuit") + " train " + kExperiment + " --out " + out +
       " --domain 173 --log-level warn --set ppo.iterations=" + std::to_string(kIterations) +
-      " --set eval.episodes=4 --set eval.repeats=1 --set eval.scenarios=[snake/train]");
+      " --set eval.episodes=" + std::to_string(kEvalEpisodes) +
+      " --set eval.repeats=1 --set eval.scenarios=[snake/train]");
   ASSERT_EQ(train.exit_code, 0) << train.output;
   const auto report = ReadJson(out + "/report.json");
   EXPECT_EQ(report["checkpoint"]["replay_updates"], kIterations);  // PPO iterations done
@@ -59,7 +62,8 @@ TEST(PpoSnake, DirectAgentImprovesOverAFewIterations) {
   // still while the target walks away).
   const auto& trained = report["eval"]["snake/train"];
   const auto untrained_run = RunCommand(
-      Bin("pursuit") + " eval --policy ppo --scenario snake/train --episodes 4 --json" +
+      Bin("pursuit") + " eval --policy ppo --scenario snake/train --episodes " +
+      std::to_string(kEvalEpisodes) + " --json" +
       " --log-level warn --domain 174 --experiment " + kExperiment + " --seed " +
       std::to_string(trained["seed"].get<uint64_t>()) + " --out " + out + "/untrained.json");
   ASSERT_EQ(untrained_run.exit_code, 0) << untrained_run.output;

@@ -181,6 +181,9 @@ void EpisodeRunner::Schedule(RunState& state, double now) {
     core::Logger("runner")->warn(
         "episode {} attempt {} on {} slot {}: no sample for {:.1f} s, re-running it",
         key.episode_id, key.attempt, a.simulator_id, a.slot, options_.lease_s);
+    // A simulator that was only slow frees the slot (it would otherwise keep it waiting for an
+    // action that never comes, and hold the resets of its other slots for their full 20 ms).
+    Dispatch(a, true);
     state.assembler.Abandon(key);
     state.Close(key);
     ++counters_.retried;

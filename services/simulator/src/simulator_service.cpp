@@ -83,9 +83,11 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
     return;
   }
   Slot& slot = slots_[command.slot()];
-  if (command.stop()) {
-    slot.active = false;
-    slot.awaiting_action = false;
+  if (command.stop()) {  // only the attempt it names: the slot may run another one by now
+    if (slot.episode_id == command.episode_id() && slot.attempt == command.attempt()) {
+      slot.active = false;
+      slot.awaiting_action = false;
+    }
     return;
   }
   const std::string key = command.scenario() + "\n" + command.scenario_yaml();
