@@ -53,8 +53,7 @@ class InIdOrder {
 using transport::Purpose;
 
 EvaluatorService::EvaluatorService(transport::Participant& participant, EvaluatorOptions options)
-    : participant_(participant),
-      id_(options.service_id.empty() ? MakeServiceId("evaluator") : options.service_id),
+    : id_(options.service_id.empty() ? MakeServiceId("evaluator") : options.service_id),
       options_(options),
       peers_(participant),
       runner_(participant, peers_, RunnerOptions{id_, options.lease_s, 0.0}),

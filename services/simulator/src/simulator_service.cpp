@@ -108,7 +108,14 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
       slot.env.reset();
       log->error("episode {}: cannot build scenario: {}", command.episode_id(), e.what());
       // The episode ends at once with an error status so its owner does not wait.
-      QueueFailure(command, FailedStep(0, 2, std::string("scenario: ") + e.what()));
+      Slot failed;
+      failed.env_id = command.env_id();
+      failed.episode_id = command.episode_id();
+      failed.attempt = command.attempt();
+      failed.behaviour = command.behaviour();
+      failed.actor = command.actor();
+      failed.owner = command.owner();
+      QueueFailure(failed, FailedStep(0, 2, std::string("scenario: ") + e.what()));
       return;
     }
   }
@@ -166,14 +173,7 @@ void SimulatorService::OnAction(const msg::ActionRow& action) {
     core::Logger("simulator")
         ->warn("episode {} step {} ({}): {}", slot->episode_id, action.step(), slot->behaviour,
                detail);
-    msg::EpisodeCommand owner;
-    owner.env_id(slot->env_id);
-    owner.episode_id(slot->episode_id);
-    owner.attempt(slot->attempt);
-    owner.behaviour(slot->behaviour);
-    owner.actor(slot->actor);
-    owner.owner(slot->owner);
-    QueueFailure(owner, FailedStep(action.step(), 1, detail));
+    QueueFailure(*slot, FailedStep(action.step(), 1, detail));
     slot->active = false;
     return;
   }
@@ -205,16 +205,16 @@ void SimulatorService::QueueRow(Slot& slot, bool terminal, msg::StepResult resul
   slot.awaiting_action = !terminal;
 }
 
-void SimulatorService::QueueFailure(const msg::EpisodeCommand& command, msg::StepResult result) {
+void SimulatorService::QueueFailure(const Slot& slot, msg::StepResult result) {
   if (pending_.rows().empty()) pending_since_s_ = core::MonotonicSeconds();
   msg::SensorRow& row = pending_.rows().emplace_back();
-  row.env_id(command.env_id());
-  row.episode_id(command.episode_id());
-  row.attempt(command.attempt());
+  row.env_id(slot.env_id);
+  row.episode_id(slot.episode_id);
+  row.attempt(slot.attempt);
   row.step(result.step() + 1);
-  row.behaviour(command.behaviour());
-  row.actor(command.actor());
-  row.owner(command.owner());
+  row.behaviour(slot.behaviour);
+  row.actor(slot.actor);
+  row.owner(slot.owner);
   row.has_frame(false);
   row.terminal(true);
   row.result(std::move(result));

@@ -56,11 +56,6 @@ class RoutedWriters {
     writer->Write(sample);  // writers are never removed while this object lives
   }
 
-  size_t Routes() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return writers_.size();
-  }
-
  private:
   void MakeWriters() {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -88,7 +83,7 @@ class RoutedWriters {
 
   Participant& participant_;
   std::string prefix_;
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::condition_variable wake_;
   bool stopping_ = false;
   std::map<std::string, std::unique_ptr<Writer<PubSubT>>> writers_;

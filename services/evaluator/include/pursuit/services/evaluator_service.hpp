@@ -10,7 +10,6 @@
 #include <atomic>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -58,7 +57,6 @@ class EvaluatorService final : public Service {
   static msg::EvalReport Answer(nlohmann::json summary, const msg::EvalRequest& request,
                                 uint64_t failed_episodes, nlohmann::json first_trace);
 
-  transport::Participant& participant_;
   std::string id_;
   EvaluatorOptions options_;
   PeerDirectory peers_;

@@ -61,7 +61,7 @@ class SimulatorService final : public Service {
   // Queues the slot's current reading (and the result of the step that led to it) for the next
   // batch; a row without a reading for an episode that ended in an error.
   void QueueRow(Slot& slot, bool terminal, msg::StepResult result);
-  void QueueFailure(const msg::EpisodeCommand& command, msg::StepResult result);
+  void QueueFailure(const Slot& slot, msg::StepResult result);
   // Publishes the queued rows as one SensorBatch (nothing when none are queued).
   void Publish();
   bool AnySlotAwaitsAction() const;
