@@ -91,7 +91,7 @@ int RunEval(EvalArgs& args) {
           args.seed, 3600.0, [&stop] { return stop.load(); });
     } catch (const services::Interrupted& e) {
       std::fprintf(stderr, "pursuit eval: %s; nothing stored\n", e.what());
-      for (auto& c : children) c.Stop();
+      services::StopAll(children);
       return 130;
     }
     core::WriteFileAtomic(out, result.dump(2) + "\n");
@@ -112,7 +112,7 @@ int RunEval(EvalArgs& args) {
       std::printf("stored: %s\n", out.c_str());
       for (const auto& p : pictures) std::printf("first episode: %s\n", p.c_str());
     }
-    for (auto& c : children) c.Stop();
+    services::StopAll(children);
     return 0;
   });
 }

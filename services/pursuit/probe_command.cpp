@@ -78,7 +78,7 @@ int RunProbe(ProbeArgs& args) {
     const auto stopped = [&] {
       if (!stop) return false;
       std::fprintf(stderr, "pursuit probe: stopped; nothing stored\n");
-      for (auto& c : children) c.Stop();
+      services::StopAll(children);
       return true;
     };
     const double until = core::MonotonicSeconds() + 30.0;
@@ -123,7 +123,7 @@ int RunProbe(ProbeArgs& args) {
                   num("rmse_pendulum").c_str(), num("r_static").c_str(),
                   num("rmse_static").c_str(), out.c_str(), png.c_str());
     }
-    for (auto& c : children) c.Stop();
+    services::StopAll(children);
     return 0;
   });
 }

@@ -1,12 +1,19 @@
 // Stop means stop (issue: many envs, fast and steady): SIGINT in the training, in a periodic
 // evaluation, in the final evaluation, in `pursuit eval` and in `pursuit probe` ends the command
 // within 3 s with exit status 130, stops the services it started, and a run's report.json says it
-// was interrupted and where. Domains 219-222 and 224.
+// was interrupted and where; a second signal ends it at once. Domains 219-222, 224 and 225.
+//
+// The 3 s bound is the contract of the shipped build. CI runs these tests again in the asan preset
+// (Debug, -O0, AddressSanitizer), where every process, its DDS teardown included, runs several
+// times slower: there the bound is doubled.
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <chrono>
 #include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "pursuit/services/child_process.hpp"
 #include "test_support.hpp"
@@ -17,6 +24,12 @@ namespace {
 using services::ChildProcess;
 
 const std::string kExperiment = SourceDir() + "/deploy/experiments/head-tpm.yaml";
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kStopWithinS = 6.0;
+#else
+constexpr double kStopWithinS = 3.0;
+#endif
 
 // Sends SIGINT once `ready` holds; the seconds until the command exited (its status in `rc`).
 double SecondsToStop(ChildProcess& command, const std::function<bool()>& ready, int& rc) {
@@ -45,7 +58,7 @@ TEST(Stop, SigintInTheFinalEvaluationEndsTheRunWithin3Seconds) {
   const double s = SecondsToStop(
       train, [&] { return LogHas(out + "-train.log", "evaluating "); }, rc);
   EXPECT_EQ(rc, 130) << ReadText(out + "-train.log");
-  EXPECT_LT(s, 3.0) << ReadText(out + "-train.log");
+  EXPECT_LT(s, kStopWithinS) << ReadText(out + "-train.log");
   const auto report = ReadJson(out + "/report.json");
   EXPECT_EQ(report["interrupted"]["phase"], "final evaluation") << report.dump(1);
   EXPECT_TRUE(report["interrupted"].contains("evaluating")) << report.dump(1);
@@ -63,7 +76,7 @@ TEST(Stop, SigintInTrainingEndsTheRunWithin3Seconds) {
   const double s = SecondsToStop(
       train, [&] { return std::filesystem::exists(out + "/metrics.csv"); }, rc);
   EXPECT_EQ(rc, 130) << ReadText(out + "-train.log");
-  EXPECT_LT(s, 3.0) << ReadText(out + "-train.log");
+  EXPECT_LT(s, kStopWithinS) << ReadText(out + "-train.log");
   const auto report = ReadJson(out + "/report.json");
   EXPECT_EQ(report["interrupted"]["phase"], "training") << report.dump(1);
   EXPECT_LT(report["episodes"].get<int>(), 400);
@@ -88,7 +101,7 @@ TEST(Stop, SigintInAPeriodicEvaluationEndsTheRunWithin3Seconds) {
       },
       rc);
   EXPECT_EQ(rc, 130) << ReadText(out + "-train.log");
-  EXPECT_LT(s, 3.0) << ReadText(out + "-train.log");
+  EXPECT_LT(s, kStopWithinS) << ReadText(out + "-train.log");
   const auto report = ReadJson(out + "/report.json");
   EXPECT_EQ(report["interrupted"]["phase"], "periodic evaluation") << report.dump(1);
   EXPECT_EQ(report["episodes"], 2);  // what training recorded stays
@@ -113,7 +126,7 @@ TEST(Stop, SigintInPursuitEvalEndsItWithin3Seconds) {
       },
       rc);
   EXPECT_EQ(rc, 130) << ReadText(log);
-  EXPECT_LT(s, 3.0) << ReadText(log);
+  EXPECT_LT(s, kStopWithinS) << ReadText(log);
   EXPECT_FALSE(std::filesystem::exists(out));  // nothing half-written
 }
 
@@ -133,9 +146,50 @@ TEST(Stop, SigintInPursuitProbeEndsItWithin3Seconds) {
       probe, [&] { return std::chrono::steady_clock::now() - started > std::chrono::seconds(2); },
       rc);
   EXPECT_EQ(rc, 130) << ReadText(log);
-  EXPECT_LT(s, 3.0) << ReadText(log);
+  EXPECT_LT(s, kStopWithinS) << ReadText(log);
   EXPECT_NE(ReadText(log).find("nothing stored"), std::string::npos) << ReadText(log);
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Pids of the processes whose command line holds `--domain <domain>` (the services a command
+// started on its private domain).
+std::vector<int> ProcessesOnDomain(const std::string& domain) {
+  std::vector<int> pids;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = ReadText(entry.path().string() + "/cmdline");
+    for (auto& c : cmdline) c = c == '\0' ? ' ' : c;
+    if (cmdline.find("--domain " + domain + " ") != std::string::npos) pids.push_back(std::stoi(name));
+  }
+  return pids;
+}
+
+TEST(Stop, ASecondSigintEndsTheRunAtOnceAndItsServicesWithIt) {
+  const std::string out = FreshDir("stop-twice");
+  std::filesystem::remove(out + "-train.log");
+  ChildProcess train({Bin("pursuit"), "train", kExperiment, "--out", out, "--domain", "225",
+                      "--log-level", "info", "--set", "train.episodes=400", "--set",
+                      "train.episodes_per_batch=2", "--set", "services.simulators=1"},
+                     out + "-train.log");
+  ASSERT_TRUE(WaitUntil([&] { return std::filesystem::exists(out + "/metrics.csv"); }, 120.0));
+  const auto signalled = std::chrono::steady_clock::now();
+  train.Signal(SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  train.Signal(SIGINT);
+  const auto status = train.Wait(60.0);
+  const double s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  EXPECT_EQ(status.value_or(-1), 130) << ReadText(out + "-train.log");
+  EXPECT_LT(s, kStopWithinS / 3.0) << ReadText(out + "-train.log");
+  EXPECT_NE(ReadText(out + "-train.log").find("second signal"), std::string::npos);
+  // The services end with their parent (they are told by PR_SET_PDEATHSIG).
+  EXPECT_TRUE(WaitUntil([] { return ProcessesOnDomain("225").empty(); }, kStopWithinS))
+      << ProcessesOnDomain("225").size() << " service process(es) still on domain 225";
+  // What was written is whole: metrics.csv is written a line at a time and ends with one.
+  const std::string metrics = ReadText(out + "/metrics.csv");
+  ASSERT_FALSE(metrics.empty());
+  EXPECT_EQ(metrics.back(), '\n');
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -100,6 +101,22 @@ std::optional<int> ChildProcess::Wait(double timeout_s) {
 
 void ChildProcess::Signal(int signal) {
   if (pid_ > 0 && !reaped_) ::kill(pid_, signal);
+}
+
+void StopAll(std::vector<ChildProcess*> children, double grace_s) {
+  for (ChildProcess* c : children) c->Signal(SIGTERM);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+  for (ChildProcess* c : children) {
+    const double left =
+        std::chrono::duration<double>(until - std::chrono::steady_clock::now()).count();
+    c->Stop(std::max(0.0, left));
+  }
+}
+
+void StopAll(std::vector<ChildProcess>& children, double grace_s) {
+  std::vector<ChildProcess*> all;
+  for (auto& c : children) all.push_back(&c);
+  StopAll(std::move(all), grace_s);
 }
 
 std::string ExecutableDirectory() {

@@ -33,7 +33,19 @@ void HandleStopSignals(std::function<void()> on_signal) {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   std::thread([set, cb = std::move(on_signal)]() mutable {
     int sig = 0;
-    while (sigwait(&set, &sig) == 0) cb();
+    int received = 0;
+    while (sigwait(&set, &sig) == 0) {
+      if (++received == 1) {
+        cb();
+        continue;
+      }
+      // A second signal means "now": no orderly stop. Every file Pursuit writes is replaced
+      // atomically, so what is on disk stays whole; the services this process started end with
+      // it (PR_SET_PDEATHSIG, EndWithParent below).
+      static const char kNow[] = "\nsecond signal: stopping now\n";
+      [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kNow, sizeof(kNow) - 1);
+      std::_Exit(130);
+    }
   }).detach();
 }
 

@@ -24,9 +24,11 @@ ServiceSupervisor::~ServiceSupervisor() { StopAll(); }
 void ServiceSupervisor::StopAll() {
   stop_ = true;
   if (watcher_.joinable()) watcher_.join();
+  std::vector<ChildProcess*> running;
   for (auto& e : entries_) {
-    if (e.process) e.process->Stop();
+    if (e.process) running.push_back(e.process.get());
   }
+  services::StopAll(std::move(running));
 }
 
 std::vector<std::string> ServiceSupervisor::Restarts() const {

@@ -35,6 +35,12 @@ class ChildProcess {
   bool reaped_ = false;
 };
 
+// Stops every process of `children` at once: SIGTERM to all, then one shared grace period, then
+// SIGKILL to those left. Stopping them one after another added their exit times up (4 services
+// under AddressSanitizer took 4-5 s, past the 3 s a stop is allowed).
+void StopAll(std::vector<ChildProcess*> children, double grace_s = 5.0);
+void StopAll(std::vector<ChildProcess>& children, double grace_s = 5.0);
+
 // Directory of the running executable, where the service binaries are installed beside it.
 std::string ExecutableDirectory();
 

@@ -22,8 +22,9 @@ struct CommonFlags {
 
 void AddCommonFlags(CLI::App& app, CommonFlags& flags);
 
-// Blocks SIGINT and SIGTERM in every thread and starts a thread that runs `on_signal` when one
-// arrives. Call before any other thread (DDS included) is created.
+// Blocks SIGINT and SIGTERM in every thread and starts a thread that runs `on_signal` when the
+// first arrives; a second one ends the process at once with status 130. Call before any other
+// thread (DDS included) is created.
 void HandleStopSignals(std::function<void()> on_signal);
 
 // Runs `body`, mapping core::UsageError to exit code 2 and other exceptions to 1, each printed
