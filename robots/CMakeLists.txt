@@ -29,9 +29,10 @@ endfunction()
 
 pursuit_add_robot(head LIBS opencv_imgproc)
 pursuit_add_robot(snake LIBS opencv_imgproc opencv_imgcodecs opencv_videoio)
+pursuit_add_robot(mobile LIBS opencv_imgproc)
 
 add_library(pursuit_robots builtin_robots.cpp)
 add_library(pursuit::robots ALIAS pursuit_robots)
 target_link_libraries(pursuit_robots
-  PUBLIC pursuit::robot_api pursuit::robot_head pursuit::robot_snake
+  PUBLIC pursuit::robot_api pursuit::robot_head pursuit::robot_snake pursuit::robot_mobile
   PRIVATE pursuit::warnings)

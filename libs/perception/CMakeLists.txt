@@ -1,6 +1,7 @@
 add_library(pursuit_perception
   src/bullseye.cpp
-  src/template_tracker.cpp)
+  src/template_tracker.cpp
+  src/sad_tracker.cpp)
 add_library(pursuit::perception ALIAS pursuit_perception)
 target_include_directories(pursuit_perception PUBLIC include)
 target_link_libraries(pursuit_perception

@@ -87,7 +87,10 @@ msg::StepResult ToMsg(uint32_t step, const std::vector<double>& action,
   msg::StepResult r;
   r.present(true);
   r.step(step);
-  r.action(std::vector<float>(action.begin(), action.end()));
+  // What the robot executed (a veto's replacement) is what the transition learns from.
+  const std::vector<double>& executed =
+      outcome.executed_action.empty() ? action : outcome.executed_action;
+  r.action(std::vector<float>(executed.begin(), executed.end()));
   r.policy_version(policy_version);
   r.reward(outcome.reward);
   r.terms(ToMsg(outcome.terms));

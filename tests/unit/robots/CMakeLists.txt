@@ -5,7 +5,7 @@ pursuit_add_gtest(pursuit_robot_tests LABEL unit
   SOURCES ${robot_tests}
   LIBS pursuit::robots)
 
-foreach(robot head snake)
+foreach(robot head snake mobile)
   file(GLOB ${robot}_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${robot}/*_test.cpp")
   pursuit_add_gtest(pursuit_${robot}_tests LABEL unit
     SOURCES ${${robot}_tests}

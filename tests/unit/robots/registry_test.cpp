@@ -43,9 +43,11 @@ TEST(RobotRegistry, BuiltInRobotsOwnTheirScenarios) {
   const auto& r = Robots();
   EXPECT_EQ(r.ForScenario("head/swing").Name(), "head");
   EXPECT_EQ(r.ForScenario("snake/eval").Name(), "snake");
+  EXPECT_EQ(r.ForScenario("mobile/servo").Name(), "mobile");
   EXPECT_EQ(r.FindForProbe("joint-position"), r.Find("head"));
   EXPECT_EQ(KnownPolicies(r),
-            (std::vector<std::string>{"gait-steer", "ppo", "proportional", "tpm", "wfnn"}));
+            (std::vector<std::string>{"gait-steer", "hardwired", "hardwired-servo",
+                                      "hardwired-wander", "ppo", "proportional", "tpm", "wfnn"}));
 }
 
 TEST(ToyRobot, RunsEpisodesInProcessAndItsBaselineReachesTheTarget) {

@@ -1,7 +1,7 @@
 #pragma once
 // The simulator service's view of any robot world: reset with a seed, step with an action vector,
-// read the camera image, proprioception, reward terms and ground truth. Head now; the snake and
-// the mobile robot implement the same interface later.
+// read the camera image, proprioception, reward terms and ground truth. The head, the snake and
+// the mobile robot implement it.
 
 #include <opencv2/core.hpp>
 
@@ -31,6 +31,9 @@ struct StepOutcome {
   bool terminated = false;  // the task ended (failure or success) before the step limit
   bool truncated = false;   // the step limit was reached
   bool success = false;     // scenario-specific success flag at the end of an episode
+  // The action the robot executed, where it differs from the one commanded beyond clipping (the
+  // mobile robot's infra-red veto replaces it); empty otherwise. Transitions store this one.
+  std::vector<double> executed_action;
 };
 
 class Env {
