@@ -71,8 +71,13 @@ bool ChildProcess::Running() {
 
 int ChildProcess::Stop(double grace_s) {
   if (pid_ <= 0) return 0;
+  if (Running()) ::kill(pid_, SIGTERM);
+  return WaitOrKill(grace_s);
+}
+
+int ChildProcess::WaitOrKill(double grace_s) {
+  if (pid_ <= 0) return 0;
   if (Running()) {
-    ::kill(pid_, SIGTERM);
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
     while (Running() && std::chrono::steady_clock::now() < until) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -109,7 +114,7 @@ void StopAll(std::vector<ChildProcess*> children, double grace_s) {
   for (ChildProcess* c : children) {
     const double left =
         std::chrono::duration<double>(until - std::chrono::steady_clock::now()).count();
-    c->Stop(std::max(0.0, left));
+    c->WaitOrKill(std::max(0.0, left));  // not Stop: a second SIGTERM means "now" to a service
   }
 }
 

@@ -24,6 +24,8 @@ class ChildProcess {
   bool Running();
   // SIGTERM, wait up to `grace_s`, then SIGKILL. Returns the exit status (or -signal).
   int Stop(double grace_s = 5.0);
+  // Waits up to `grace_s` for the process to end, then SIGKILL. Returns as Stop does.
+  int WaitOrKill(double grace_s);
   // Waits up to `timeout_s` for the process to end by itself; its exit status, or nullopt.
   std::optional<int> Wait(double timeout_s);
   // Sends `signal` (e.g. SIGKILL, SIGSTOP) without waiting.
