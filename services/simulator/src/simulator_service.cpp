@@ -127,7 +127,14 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
   slot.actor = command.actor();
   slot.owner = command.owner();
   slot.record_image = command.record_image();
-  slot.env->Reset(command.seed());
+  try {
+    slot.env->Reset(command.seed());
+  } catch (const std::exception& e) {  // e.g. a world that cannot start this episode
+    ++failed_commands_;
+    log->error("episode {}: cannot start it: {}", command.episode_id(), e.what());
+    QueueFailure(slot, FailedStep(0, 2, std::string("scenario: ") + e.what()));
+    return;
+  }
   ++episodes_;
   QueueRow(slot, false, msg::StepResult{});
 }
