@@ -1,5 +1,8 @@
 #include "pursuit/learn/learner_configs.hpp"
 
+#include <algorithm>
+#include <limits>
+
 namespace pursuit::learn {
 
 namespace {
@@ -8,7 +11,7 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w) {
   n.RejectUnknownKeys({"wires", "hidden", "learning_rate", "gamma", "smoothing", "epsilon",
                        "update", "advantage_k_per_second", "exploration_std", "replay_capacity",
                        "publish_every", "target_sync_every", "seed", "state_scale",
-                       "state_offset"});
+                       "state_offset", "inputs"});
   w.wires = n.GetInt("wires", w.wires, 1, 256);
   w.hidden = n.GetInt("hidden", w.hidden, 1, 4096);
   w.learning_rate = n.GetDouble("learning_rate", w.learning_rate, 1e-9, 10.0);
@@ -27,6 +30,15 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w) {
   w.state_scale = n.GetDoubleList("state_scale", w.state_scale);
   w.state_offset = n.GetDoubleList("state_offset", w.state_offset);
   // Their sizes are checked against the training scenario's observation in FitLearners.
+  w.inputs = n.GetStringList("inputs", w.inputs);
+  if (!w.inputs.empty()) {
+    if (n.Has("state_scale") || n.Has("state_offset")) {
+      n.Problems().Add(n.Where("inputs") +
+                       ": set either inputs or state_scale/state_offset, not both");
+    }
+    w.state_scale.clear();  // FitLearners derives them from the names
+    w.state_offset.clear();
+  }
 }
 
 void ApplyPpo(const core::ConfigNode& n, learn::PpoConfig& p, int& iterations) {
@@ -93,6 +105,28 @@ std::string FitLearners(LearnerConfigs& configs, const LearnerSpec& spec,
     return v.empty() || v.size() == static_cast<size_t>(spec.observation_size);
   };
   std::string why_not;
+  if (!configs.wfnn.inputs.empty()) {
+    std::string unknown;
+    std::vector<double> scale(static_cast<size_t>(spec.observation_size),
+                              std::numeric_limits<double>::infinity());
+    for (const auto& name : configs.wfnn.inputs) {
+      const auto it = std::find(spec.observation_names.begin(), spec.observation_names.end(), name);
+      if (it == spec.observation_names.end()) {
+        unknown += (unknown.empty() ? "" : ", ") + name;
+      } else {
+        scale[static_cast<size_t>(it - spec.observation_names.begin())] = 1.0;
+      }
+    }
+    if (unknown.empty()) {
+      configs.wfnn.state_scale = scale;
+      configs.wfnn.state_offset.assign(scale.size(), 0.0);
+    } else if (behaviour == "wfnn") {
+      std::string known;
+      for (const auto& n : spec.observation_names) known += (known.empty() ? "" : ", ") + n;
+      return "learner.wfnn.inputs names " + unknown + ", which the scenario does not observe (" +
+             (known.empty() ? "it names none of its values" : "it observes " + known) + ")";
+    }
+  }
   // WFNN scales its state per value: only a scaling of the scenario's size fits it.
   if (fits(configs.wfnn.state_scale) && fits(configs.wfnn.state_offset)) {
     configs.wfnn.state_size = spec.observation_size;

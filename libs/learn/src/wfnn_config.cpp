@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "pursuit/core/errors.hpp"
 
@@ -46,7 +47,9 @@ std::vector<std::string> ValidateWfnnConfig(const WfnnConfig& c) {
     need(finite(c.state_offset[i]), "state_offset[" + std::to_string(i) + "] must be finite");
   }
   for (std::size_t i = 0; i < c.state_scale.size(); ++i) {
-    need(finite(c.state_scale[i]) && c.state_scale[i] != 0.0,
+    // +infinity: an input the learner ignores (WfnnConfig::inputs).
+    need((finite(c.state_scale[i]) && c.state_scale[i] != 0.0) ||
+             c.state_scale[i] == std::numeric_limits<double>::infinity(),
          "state_scale[" + std::to_string(i) + "] must be finite and non-zero, got " +
              std::to_string(c.state_scale[i]));
   }

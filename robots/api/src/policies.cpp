@@ -17,7 +17,9 @@ std::vector<std::string> KnownPolicies(const RobotRegistry& registry) {
 
 learn::LearnerSpec LearnerSpecOf(const Scenario& scenario) {
   const ActionSpec action = scenario.Action();
-  return {scenario.Observation().size, action.low, action.high, scenario.ControlPeriodS()};
+  const ObservationSpec observation = scenario.Observation();
+  return {observation.size, action.low, action.high, scenario.ControlPeriodS(),
+          observation.names};
 }
 
 std::unique_ptr<learn::Policy> MakePolicy(const std::string& spec, const Scenario& scenario,

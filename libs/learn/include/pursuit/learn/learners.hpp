@@ -22,6 +22,7 @@ struct LearnerSpec {
   std::vector<double> action_low;   // one per action value
   std::vector<double> action_high;
   double control_period_s = 0.0;
+  std::vector<std::string> observation_names;  // one per value, where the scenario names them
 };
 
 struct LearnerTraits {

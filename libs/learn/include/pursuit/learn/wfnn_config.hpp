@@ -40,6 +40,12 @@ struct WfnnConfig {
   // dx/300 px/s, visible flag as is. Empty vectors mean offset 0 / scale 1 for every dimension.
   std::vector<double> state_offset = {0.0, 0.0, 0.0, 0.0, 0.0};
   std::vector<double> state_scale = {0.7, 2.0, 80.0, 300.0, 1.0};
+  // The observation values this learner's state is made of, by name (empty: all of them). A
+  // behaviour that sees only part of a shared observation (seed 001: servoing uses x, y, dx, dy,
+  // t, r of the mobile robot's 44 values) lists them; the others are scaled by infinity, so they
+  // reach the network as 0 and never move its weights. Set with learner.wfnn.inputs, which then
+  // takes the place of state_scale/state_offset (the inputs are used as observed).
+  std::vector<std::string> inputs;
 
   // n wires (action, value) output by the network, 0.4 rad/s apart at start over +-1.6 rad/s.
   int wires = 9;
