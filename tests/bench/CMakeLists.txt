@@ -53,3 +53,8 @@ target_link_libraries(pursuit_sim_bench PRIVATE pursuit::robots PkgConfig::ODE o
 add_executable(pursuit_tracker_bench template_tracker_bench.cpp)
 target_link_libraries(pursuit_tracker_bench PRIVATE pursuit::perception opencv_core
   opencv_imgproc benchmark::benchmark pursuit::warnings)
+
+# Mobile robot: the vision's cost per frame (render, carpet grid, SAD tracking).
+add_executable(pursuit_mobile_perception_bench mobile_perception_bench.cpp)
+target_link_libraries(pursuit_mobile_perception_bench PRIVATE pursuit::robots CLI11::CLI11
+  pursuit::warnings)

@@ -48,8 +48,8 @@ class HardwiredWander final : public Policy {
     Matrix a(obs.rows(), 2);
     for (Eigen::Index i = 0; i < obs.rows(); ++i) {
       const auto [T, R] = Wander(c_, obs.row(i));
-      a(i, 0) = T;
-      a(i, 1) = R;
+      a(i, 0) = T / c_.max_translation_mps;  // fractions of the bounds (mobile_env.hpp)
+      a(i, 1) = R / c_.max_rotation_radps;
     }
     return a;
   }
@@ -77,8 +77,8 @@ class HardwiredServo final : public Policy {
     Matrix a(obs.rows(), 2);
     for (Eigen::Index i = 0; i < obs.rows(); ++i) {
       const auto [T, R] = Servo(obs.row(i));
-      a(i, 0) = T;
-      a(i, 1) = R;
+      a(i, 0) = T / c_.max_translation_mps;  // fractions of the bounds (mobile_env.hpp)
+      a(i, 1) = R / c_.max_rotation_radps;
     }
     return a;
   }

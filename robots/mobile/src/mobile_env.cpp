@@ -12,6 +12,7 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -28,11 +29,17 @@ namespace pursuit::sim {
 namespace {
 
 constexpr int kStartTries = 400;
-constexpr int kTargetTries = 400;
+constexpr int kTargetTries = 50;  // image positions per start pose
 constexpr double kStartClearanceM = 0.5;  // beyond the body's radius
 
 void Check(std::vector<std::string>& p, bool ok, const std::string& field, const std::string& req) {
   if (!ok) p.push_back(field + ": must be " + req);
+}
+
+std::string Number(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
 }
 
 void Validate(const MobileScenarioConfig& c) {
@@ -57,8 +64,8 @@ void Validate(const MobileScenarioConfig& c) {
     const bool inside = c.target_px[0] >= 0 && c.target_px[0] <= c.camera.width - 1 &&
                         c.target_px[1] >= 0 && c.target_px[1] <= c.camera.height - 1;
     if (!inside) {
-      p.push_back("target_px: (" + std::to_string(c.target_px[0]) + ", " +
-                  std::to_string(c.target_px[1]) + ") is outside the " +
+      p.push_back("target_px: (" + Number(c.target_px[0]) + ", " + Number(c.target_px[1]) +
+                  ") is outside the " +
                   std::to_string(c.camera.width) + " x " + std::to_string(c.camera.height) +
                   " image (u in [0, width - 1], v in [0, height - 1])");
     }
@@ -152,22 +159,16 @@ struct MobileEnv::Impl {
     return false;
   }
 
-  void DrawTarget(std::mt19937_64& rng) {
-    if (config.target_px.size() == 2) {
-      if (PlaceTarget(config.target_px[0], config.target_px[1])) return;
-      throw core::ConfigError({"mobile scenario '" + config.name + "': target_px (" +
-                               std::to_string(config.target_px[0]) + ", " +
-                               std::to_string(config.target_px[1]) +
-                               ") does not show a target on open carpet from the start pose"});
-    }
+  // A target in view from the current pose; false when none could be placed.
+  bool DrawTarget(std::mt19937_64& rng) {
+    if (config.target_px.size() == 2) return PlaceTarget(config.target_px[0], config.target_px[1]);
     const double m = config.target_margin_px;
     std::uniform_real_distribution<double> uu(m, config.camera.width - 1 - m);
     std::uniform_real_distribution<double> uv(m, config.camera.height - 1 - m);
     for (int i = 0; i < kTargetTries; ++i) {
-      if (PlaceTarget(uu(rng), uv(rng))) return;
+      if (PlaceTarget(uu(rng), uv(rng))) return true;
     }
-    throw core::ConfigError({"mobile scenario '" + config.name +
-                             "': could not place a target the carpet grid detects in view"});
+    return false;
   }
 
   // The object the servo reward is about: in view, nearest the goal position. Index or -1.
@@ -239,7 +240,20 @@ void MobileEnv::Reset(uint64_t seed) {
   std::mt19937_64 rng(seed);
   m.office = m.pristine;
   m.pose = m.DrawStart(rng);
-  if (m.config.task == MobileTask::kServo) m.DrawTarget(rng);
+  if (m.config.task == MobileTask::kServo) {
+    // From some start poses no target can be seen on open carpet (facing a pillar close by):
+    // such a pose is drawn again, up to kStartTries times.
+    for (int tries = 1; !m.DrawTarget(rng); ++tries) {
+      if (tries == kStartTries) {
+        throw core::ConfigError({"mobile scenario '" + m.config.name + "': " +
+                                 (m.config.target_px.size() == 2
+                                      ? "target_px does not show a target on open carpet from "
+                                        "any start pose"
+                                      : "no start pose shows a target the carpet grid detects")});
+      }
+      m.pose = m.DrawStart(rng);
+    }
+  }
   m.noise_rng = cv::RNG(rng());
   m.world = std::make_unique<MobileWorld>(m.office, m.config.drive, m.config.ir, m.pose);
   m.env_grid.Reset();
@@ -265,8 +279,8 @@ StepOutcome MobileEnv::Step(std::span<const double> action) {
   }
   Impl& m = *impl_;
   const auto& d = m.config.drive;
-  const double T = std::clamp(action[0], -d.max_translation_mps, d.max_translation_mps);
-  const double R = std::clamp(action[1], -d.max_rotation_radps, d.max_rotation_radps);
+  const double T = std::clamp(action[0], -1.0, 1.0) * d.max_translation_mps;
+  const double R = std::clamp(action[1], -1.0, 1.0) * d.max_rotation_radps;
   const VetoedAction executed =
       ApplyVeto(T, R, m.world->InfraRed(), m.world->MeasuredTranslation(), m.config.ir, d);
   m.vetoed = executed.vetoed;
@@ -294,7 +308,7 @@ StepOutcome MobileEnv::Step(std::span<const double> action) {
   const double Tn = executed.T / d.max_translation_mps, Rn = executed.R / d.max_rotation_radps;
   const auto& w = m.config.reward;
   StepOutcome out;
-  if (executed.vetoed) out.executed_action = {executed.T, executed.R};
+  if (executed.vetoed) out.executed_action = {Tn, Rn};
   const bool at_goal = m.target >= 0 && std::abs(m.target_x) * m.config.camera.width / 2.0 <=
                                             m.config.goal_tolerance_px &&
                        std::abs(m.target_y) * m.config.camera.height / 2.0 <=

@@ -7,8 +7,7 @@
 
 namespace pursuit::eval {
 
-MobileEpisodeResult MobileResultOf(const coord::CompletedEpisode& episode, double dt, double max_t,
-                                   double max_r) {
+MobileEpisodeResult MobileResultOf(const coord::CompletedEpisode& episode, double dt) {
   MobileEpisodeResult r;
   r.success = episode.success && !episode.failed;
   r.total_reward = episode.total_reward;
@@ -29,7 +28,7 @@ MobileEpisodeResult MobileResultOf(const coord::CompletedEpisode& episode, doubl
     const auto& a = episode.transitions[i].action;
     const auto& b = episode.transitions[i - 1].action;
     if (a.size() < 2 || b.size() < 2) continue;
-    change += std::abs(a[0] - b[0]) / max_t + std::abs(a[1] - b[1]) / max_r;
+    change += std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]);
     ++steps;
   }
   r.smoothness = steps > 0 ? change / steps : 0.0;

@@ -20,11 +20,10 @@ const std::vector<std::string> kBaselines{"hardwired", "hardwired-wander", "hard
 
 class MobileEvaluation final : public Evaluation {
  public:
-  MobileEvaluation(int repeats, double dt, double max_t, double max_r)
-      : per_repeat_(static_cast<size_t>(repeats)), dt_(dt), max_t_(max_t), max_r_(max_r) {}
+  MobileEvaluation(int repeats, double dt) : per_repeat_(static_cast<size_t>(repeats)), dt_(dt) {}
   void AddEpisode(int repeat, const coord::CompletedEpisode& episode) override {
     per_repeat_.at(static_cast<size_t>(repeat))
-        .push_back(eval::MobileResultOf(episode, dt_, max_t_, max_r_));
+        .push_back(eval::MobileResultOf(episode, dt_));
   }
   void AddFailed(int repeat) override {
     per_repeat_.at(static_cast<size_t>(repeat)).push_back(eval::MobileEpisodeResult{});
@@ -33,7 +32,7 @@ class MobileEvaluation final : public Evaluation {
 
  private:
   std::vector<std::vector<eval::MobileEpisodeResult>> per_repeat_;
-  double dt_, max_t_, max_r_;
+  double dt_;
 };
 
 class MobileExtractor final : public FeatureExtractor {
@@ -72,10 +71,7 @@ class MobileScenario final : public Scenario {
     return {learn::kMobileObservationSize, learn::MobileObservationNames()};
   }
   ActionSpec Action() const override {
-    const auto& d = config_.drive;
-    return {{-d.max_translation_mps, -d.max_rotation_radps},
-            {d.max_translation_mps, d.max_rotation_radps},
-            {"translation_mps", "rotation_radps"}};
+    return {{-1.0, -1.0}, {1.0, 1.0}, {"translation_of_max", "rotation_of_max"}};
   }
   double ControlPeriodS() const override { return 1.0 / config_.control_hz; }
   std::unique_ptr<learn::Policy> MakeBaseline(const std::string& name) const override {
@@ -92,9 +88,7 @@ class MobileScenario final : public Scenario {
                            core::JoinNames(kBaselines) + ")");
   }
   std::unique_ptr<Evaluation> MakeEvaluation(int repeats) const override {
-    return std::make_unique<MobileEvaluation>(repeats, ControlPeriodS(),
-                                              config_.drive.max_translation_mps,
-                                              config_.drive.max_rotation_radps);
+    return std::make_unique<MobileEvaluation>(repeats, ControlPeriodS());
   }
   nlohmann::json Trace(const coord::CompletedEpisode& episode,
                        const std::map<uint32_t, cv::Mat>& /*images*/) const override {

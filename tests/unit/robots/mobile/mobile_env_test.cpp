@@ -73,7 +73,7 @@ TEST(MobileEnv, AVetoedStepReportsTheActionItExecuted) {
   // Drive straight on until something is close enough for the veto.
   MobileEnv env(BuildMobileScenario("mobile/wander", "layout: {partitions: 0, pillars: 0, ir_invisible_pillars: 0}", "t"));
   env.Reset(2);
-  const double ahead[2] = {0.4, 0.0};
+  const double ahead[2] = {1.0, 0.0};  // full speed
   bool vetoed = false;
   for (int i = 0; i < 600 && !vetoed; ++i) {
     const StepOutcome out = env.Step(ahead);
@@ -107,7 +107,7 @@ TEST(MobileEnv, TheHardwiredServoReachesTheGoalWithAnAlignedCamera) {
       learn::Matrix obs(1, learn::kMobileObservationSize);
       for (int i = 0; i < learn::kMobileObservationSize; ++i) obs(0, i) = f.values[i];
       const learn::Matrix a = servo->Act(obs);
-      const double action[2] = {a(0, 0), a(0, 1)};
+      const double action[2] = {a(0, 0), a(0, 1)};  // fractions of the bounds
       out = env.Step(action);
     } while (!out.terminated && !out.truncated);
     reached += out.success ? 1 : 0;

@@ -91,8 +91,10 @@ struct MobileRewardWeights {
   double energy = 0.1;
   double servo_smooth = 0.2;
   // An episode of simulation ends when the target leaves the view; the robot must not gain by
-  // it, so that step pays this (ours: about the position term's worst over 10 steps).
-  double lost = 10.0;
+  // it, so that step pays this. It must outweigh what staying costs: the worst servo step pays
+  // about -3, which over a 10-step horizon (gamma 0.9) is about -30 (with 10, Q-learning learned
+  // to lose the target within 13 steps on average).
+  double lost = 30.0;
 };
 
 enum class MobileTask { kWander, kServo, kForage };

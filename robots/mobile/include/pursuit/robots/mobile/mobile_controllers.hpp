@@ -1,7 +1,7 @@
 #pragma once
 // Seed 001's hard-wired behaviours (from Cheng and Zelinsky [6]), the baselines the learned ones
-// are measured against. Both read mobile_observation.hpp's vector and act in physical units
-// (T in m/s, R in rad/s).
+// are measured against. Both read mobile_observation.hpp's vector; they compute T in m/s and R
+// in rad/s and answer them as fractions of the drive's bounds, the env's action units.
 //
 //   hardwired-wander  moves in the direction of the longest uninterrupted strip of carpet (cells
 //                     from the bottom row up in one grid column), rotates where there is none;

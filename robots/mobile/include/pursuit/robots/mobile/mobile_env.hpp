@@ -1,9 +1,11 @@
 #pragma once
 // The mobile robot in an office (seed 001), in ODE, rendered with the forward-down colour camera.
 //
-// Action (2 values): target translational velocity T (m/s) and rotational velocity R (rad/s),
-// clipped to the drive's bounds; the infra-red veto may replace them (mobile_veto.hpp), and the
-// executed action is what StepOutcome::executed_action reports.
+// Action (2 values): target translational velocity T and rotational velocity R, each as a
+// fraction of the drive's bound (max_translation_mps, max_rotation_radps), clipped to [-1, 1].
+// In these units one exploration noise fits both (seed 001's per-dimension noise) and the reward
+// tables' velocity terms are unit-free. The infra-red veto may replace the action
+// (mobile_veto.hpp); StepOutcome::executed_action then reports the executed one.
 // Proprioception (4 values): t, r (encoders) and the smoothed traces ts, rs of the executed
 // actions, each in units of its action bound.
 // Reward: Table 1 (mobile/wander), Table 2 (mobile/servo; the target's true pixel position), and

@@ -1,8 +1,8 @@
 #pragma once
 // Seed 001's measures, per episode and over an evaluation request's episodes and repeats:
 //   wandering: distance per minute, collisions and vetoes per minute, smoothness (mean change of
-//              the executed action between steps, in units of the action bounds; lower is
-//              smoother);
+//              the executed action between steps, |dT| + |dR| in fractions of the bounds; lower
+//              is smoother);
 //   servoing:  success (the target held within goal_tolerance_px of the goal position for
 //              goal_hold_steps) and the time to the goal of the successful episodes;
 //   foraging:  objects reached per minute.
@@ -28,9 +28,8 @@ struct MobileEpisodeResult {
   double total_reward = 0.0;
 };
 
-// `max_t`, `max_r`: the action bounds (for the smoothness's units); `dt`: control period.
-MobileEpisodeResult MobileResultOf(const coord::CompletedEpisode& episode, double dt, double max_t,
-                                   double max_r);
+// `dt`: the control period. Actions are fractions of the drive's bounds (mobile_env.hpp).
+MobileEpisodeResult MobileResultOf(const coord::CompletedEpisode& episode, double dt);
 
 // Keys: success_mean, success_std, episodes, repeats, mean_return, distance_per_min,
 // collisions_per_min, vetoes_per_min, smoothness, time_to_goal_s (mean over the successful

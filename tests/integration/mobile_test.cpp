@@ -1,0 +1,55 @@
+// The mobile robot (seed 001) through the real services over DDS: the hard-wired servo reaches
+// its targets and the traced episode's path is plotted; bad mobile scenarios are refused before
+// any episode, naming the file, line and key. Domains 226 and 227.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "test_support.hpp"
+
+namespace pursuit::testing {
+namespace {
+
+TEST(Mobile, TheHardwiredServoReachesItsTargetsThroughTheServices) {
+  const std::string dir = FreshDir("mobile-eval");
+  std::filesystem::create_directories(dir);
+  const auto r = RunCommand(Bin("pursuit") + " eval --policy hardwired-servo --scenario "
+                            "mobile/servo --episodes 8 --domain 226 --out " + dir + "/servo.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto result = ReadJson(dir + "/servo.json");
+  EXPECT_GE(result["success_mean"].get<double>(), 0.75) << result.dump(1);
+  EXPECT_GT(result["time_to_goal_s"].get<double>(), 0.0) << result.dump(1);
+  EXPECT_EQ(result["collisions_per_min"].get<double>(), 0.0) << result.dump(1);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/servo.path.png")) << r.output;
+}
+
+TEST(Mobile, BadMobileScenariosAreRefusedNamingFileLineAndKey) {
+  const auto path = WriteFile(FreshDir("mobile-keys") + "/bad.yaml",
+                              "name: x\n"
+                              "train: {scenario: mobile/servo, behaviour: wfnn}\n"
+                              "scenarios:\n"
+                              "  mobile/servo:\n"
+                              "    layout: {pilars: 3}\n"
+                              "    camera: {pitch_deg: 120}\n");
+  const auto r = RunCommand(Bin("pursuit") + " train " + path + " --out " +
+                            FreshDir("mobile-bad-run") + " --domain 227");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(path + ":5: scenarios.mobile/servo.layout.pilars"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("scenarios.mobile/servo.camera.pitch_deg"), std::string::npos)
+      << r.output;
+  const auto outside = WriteFile(FreshDir("mobile-target") + "/bad.yaml",
+                                 "name: x\n"
+                                 "train: {scenario: mobile/servo, behaviour: wfnn}\n"
+                                 "scenarios:\n"
+                                 "  mobile/servo: {target_px: [300, 20]}\n");
+  const auto t = RunCommand(Bin("pursuit") + " train " + outside + " --out " +
+                            FreshDir("mobile-target-run") + " --domain 227");
+  EXPECT_NE(t.exit_code, 0) << t.output;
+  EXPECT_NE(t.output.find("target_px: (300, 20) is outside the 112 x 80 image"),
+            std::string::npos)
+      << t.output;
+}
+
+}  // namespace
+}  // namespace pursuit::testing
