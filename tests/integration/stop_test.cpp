@@ -10,6 +10,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -40,6 +41,7 @@ double SecondsToStop(ChildProcess& command, const std::function<bool()>& ready, 
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
   rc = status.value_or(-1);
+  std::printf("stopped %.2f s after the signal (bound %.0f s)\n", seconds, kStopWithinS);
   return seconds;
 }
 
