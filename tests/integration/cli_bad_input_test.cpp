@@ -41,7 +41,8 @@ TEST(CliBadInput, EveryBadKeyIsReportedAtOnce) {
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find(path + ":4: train.behaviour: unknown policy 'pid'; known policies: "
-                                 "gait-steer, ppo, proportional, tpm, wfnn"),
+                                 "gait-steer, hardwired, hardwired-servo, hardwired-wander, "
+                                 "ppo, proportional, tpm, wfnn"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find(path + ":5: train.episodes"), std::string::npos) << r.output;
@@ -177,7 +178,10 @@ TEST(CliBadInput, EvalUnknownScenarioAndPolicyListTheKnownOnes) {
       << r.output;
   r = RunCommand(Bin("pursuit") + " eval --policy pid --scenario head/swing --domain 143");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("(known: gait-steer, ppo, proportional, tpm, wfnn)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(known: gait-steer, hardwired, hardwired-servo, hardwired-wander, ppo, "
+                          "proportional, tpm, wfnn)"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(CliBadInput, ExistingRunDirectoryIsNeverOverwritten) {
@@ -218,7 +222,8 @@ TEST(CliBadInput, MissingCheckpointIsNamed) {
   const auto r = EvalPolicy("/nonexistent/checkpoints/latest");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("'/nonexistent/checkpoints/latest' is neither a built-in controller "
-                          "(known: gait-steer, ppo, proportional, tpm, wfnn) nor an existing checkpoint file"),
+                          "(known: gait-steer, hardwired, hardwired-servo, hardwired-wander, ppo, "
+                          "proportional, tpm, wfnn) nor an existing checkpoint file"),
             std::string::npos)
       << r.output;
 }
