@@ -42,6 +42,24 @@ void MobileFeatureExtractor::Reset() {
 bool MobileFeatureExtractor::StillAnObject(const cv::Mat& bgr, double u, double v) const {
   const cv::Vec3d carpet = MeanColour(grid_.Template());
   const int side = config_.tracker.template_px;
+  // Surrounded by carpet, as a detected target is: the ring of pixels `ring` px outside the
+  // patch is mostly carpet. A wall's or a pillar's edge, where a template drifts once its object
+  // has left the view, is not.
+  const int ring = side / 2 + config_.surround_px;
+  int carpet_px = 0, ring_px = 0;
+  for (int dy = -ring; dy <= ring; ++dy) {
+    for (int dx = -ring; dx <= ring; ++dx) {
+      if (std::abs(dx) != ring && std::abs(dy) != ring) continue;
+      const int x = static_cast<int>(std::lround(u)) + dx, y = static_cast<int>(std::lround(v)) + dy;
+      if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
+      const auto& p = bgr.at<cv::Vec3b>(y, x);
+      double d = 0;
+      for (int k = 0; k < 3; ++k) d += std::abs(p[k] - carpet[k]);
+      ++ring_px;
+      carpet_px += d <= config_.object_contrast ? 1 : 0;
+    }
+  }
+  if (ring_px == 0 || carpet_px < config_.surround_carpet_frac * ring_px) return false;
   const int x0 = std::clamp(static_cast<int>(std::lround(u - (side - 1) / 2.0)), 0, bgr.cols - side);
   const int y0 = std::clamp(static_cast<int>(std::lround(v - (side - 1) / 2.0)), 0, bgr.rows - side);
   for (int y = y0; y < y0 + side; ++y) {
@@ -104,7 +122,7 @@ MobileFeatures MobileFeatureExtractor::Process(const cv::Mat& bgr,
         }
       }
     }
-    if (n > 0) {
+    if (n > 0 && StillAnObject(bgr, su / n, sv / n)) {
       tracker_.Start(bgr, su / n, sv / n);
       out.tracking = true;
       out.target_u = su / n;

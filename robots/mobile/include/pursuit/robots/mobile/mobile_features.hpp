@@ -1,7 +1,7 @@
 #pragma once
 // Perception for the mobile robot (seed 001 §2, §5): the carpet grid and its processing, target
-// detection on the raw grid, and SAD tracking of a detected target until the match is too poor or
-// the matched patch is carpet again (then wandering resumes). Produces mobile_observation.hpp's
+// detection on the raw grid, and SAD tracking of a detected target until the match is too poor,
+// the matched patch is carpet again or is no longer surrounded by carpet (then wandering resumes). Produces mobile_observation.hpp's
 // vector from a colour frame and the robot's 4 proprioception values (t, r, ts, rs, normalised).
 
 #include <opencv2/core.hpp>
@@ -20,9 +20,14 @@ struct MobileFeatureConfig {
   SadTrackerConfig tracker;
   double goal_col_frac = 0.5;  // goal position, as a fraction of the width from the left
   double goal_row_frac = 0.7;  // ... and of the height from the top
-  // A matched patch whose most different pixel is within this (sum over B, G, R) of the carpet
-  // template's mean colour is carpet: the target is gone.
-  double object_contrast = 70.0;
+  // A pixel differing from the carpet template's mean colour by more than this (sum over B, G, R)
+  // belongs to an object: a detected cell needs one to be acquired, a tracked patch to be kept.
+  // The corridor lighting alone shifts the carpet by up to about 80; the objects differ by 270.
+  double object_contrast = 120.0;
+  // A target is acquired, and kept, while the ring this far outside its patch is at least this
+  // fraction carpet ("surrounded by carpet"; a pillar's or a wall's edge is about half).
+  int surround_px = 6;
+  double surround_carpet_frac = 0.75;
 };
 
 struct MobileFeatures {
