@@ -20,6 +20,7 @@
 #include "mobile_world.hpp"
 #include "office.hpp"
 #include "pursuit/core/errors.hpp"
+#include "pursuit/core/logging.hpp"
 #include "pursuit/robots/mobile/carpet_grid.hpp"
 #include "pursuit/robots/mobile/mobile_rewards.hpp"
 #include "pursuit/robots/mobile/mobile_veto.hpp"
@@ -284,7 +285,15 @@ StepOutcome MobileEnv::Step(std::span<const double> action) {
   const VetoedAction executed =
       ApplyVeto(T, R, m.world->InfraRed(), m.world->MeasuredTranslation(), m.config.ir, d);
   m.vetoed = executed.vetoed;
-  if (m.vetoed) ++m.vetoes;
+  if (m.vetoed) {
+    ++m.vetoes;
+    // The seed's audible warning: every intervention of the hard-wired behaviour is logged.
+    core::Logger("veto")->info("infra-red veto at step {} ({:.2f}, {:.2f}): ({:.2f}, {:.2f}) -> "
+                               "({:.2f}, {:.2f}), {} this episode",
+                               m.reading.step, m.pose.x, m.pose.y, T / d.max_translation_mps,
+                               R / d.max_rotation_radps, executed.T / d.max_translation_mps,
+                               executed.R / d.max_rotation_radps, m.vetoes);
+  }
 
   const MobilePose before = m.world->Pose();
   const double dt = 1.0 / (m.config.control_hz * m.config.physics_substeps);
