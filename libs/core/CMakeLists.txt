@@ -1,5 +1,6 @@
 add_library(pursuit_core
   src/atomic_file.cpp
+  src/base64.cpp
   src/checkpoint_store.cpp
   src/config_node.cpp
   src/logging.cpp

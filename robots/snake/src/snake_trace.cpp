@@ -8,47 +8,9 @@
 #include <limits>
 
 #include "pursuit/coord/transition_assembler.hpp"
+#include "pursuit/core/base64.hpp"
 
 namespace pursuit::robots::snake {
-
-namespace {
-
-constexpr char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-
-std::string Base64(const std::vector<uint8_t>& bytes) {
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t b0 = bytes[i];
-    const uint32_t b1 = i + 1 < bytes.size() ? bytes[i + 1] : 0;
-    const uint32_t b2 = i + 2 < bytes.size() ? bytes[i + 2] : 0;
-    const uint32_t v = (b0 << 16) | (b1 << 8) | b2;
-    out.push_back(kBase64[(v >> 18) & 63]);
-    out.push_back(kBase64[(v >> 12) & 63]);
-    out.push_back(i + 1 < bytes.size() ? kBase64[(v >> 6) & 63] : '=');
-    out.push_back(i + 2 < bytes.size() ? kBase64[v & 63] : '=');
-  }
-  return out;
-}
-
-std::vector<uint8_t> FromBase64(const std::string& text) {
-  std::vector<uint8_t> out;
-  uint32_t v = 0;
-  int bits = 0;
-  for (char c : text) {
-    const char* p = std::strchr(kBase64, c);
-    if (c == '=' || c == '\0' || p == nullptr) continue;
-    v = (v << 6) | static_cast<uint32_t>(p - kBase64);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out.push_back(static_cast<uint8_t>((v >> bits) & 0xFF));
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 eval::SnakeEpisodeResult SnakeResultOf(const coord::CompletedEpisode& episode) {
   eval::SnakeEpisodeResult r;
@@ -87,7 +49,7 @@ nlohmann::json SnakeTraceToJson(const coord::CompletedEpisode& episode,
     } else {
       std::vector<uint8_t> png;
       cv::imencode(".png", image->second, png);
-      pngs.push_back(Base64(png));
+      pngs.push_back(core::Base64Encode(png));
     }
   }
   return {{"target_x_m", target_x}, {"target_y_m", target_y}, {"links_xy_m", links},
@@ -108,7 +70,7 @@ SnakeTrace SnakeTraceFromJson(const nlohmann::json& json) {
     cv::Mat image;
     if (json.contains("sensor_png_base64") && t < json["sensor_png_base64"].size() &&
         json["sensor_png_base64"][t].is_string()) {
-      const auto bytes = FromBase64(json["sensor_png_base64"][t].get<std::string>());
+      const auto bytes = core::Base64Decode(json["sensor_png_base64"][t].get<std::string>());
       image = cv::imdecode(bytes, cv::IMREAD_COLOR);
     }
     trace.images.push_back(image);
