@@ -29,7 +29,7 @@ endfunction()
 
 pursuit_add_robot(head LIBS opencv_imgproc)
 pursuit_add_robot(snake LIBS opencv_imgproc opencv_imgcodecs opencv_videoio)
-pursuit_add_robot(mobile LIBS opencv_imgproc)
+pursuit_add_robot(mobile LIBS opencv_imgproc opencv_imgcodecs opencv_videoio)
 
 add_library(pursuit_robots builtin_robots.cpp)
 add_library(pursuit::robots ALIAS pursuit_robots)

@@ -1,5 +1,5 @@
 // The mobile robot (seed 001) through the real services over DDS: the hard-wired servo reaches
-// its targets and the traced episode's path is plotted; bad mobile scenarios are refused before
+// its targets, the traced episode's path is plotted and its camera view filmed; bad mobile scenarios are refused before
 // any episode, naming the file, line and key. Domains 226 and 227.
 #include <gtest/gtest.h>
 
@@ -21,6 +21,9 @@ TEST(Mobile, TheHardwiredServoReachesItsTargetsThroughTheServices) {
   EXPECT_GT(result["time_to_goal_s"].get<double>(), 0.0) << result.dump(1);
   EXPECT_EQ(result["collisions_per_min"].get<double>(), 0.0) << result.dump(1);
   EXPECT_TRUE(std::filesystem::exists(dir + "/servo.path.png")) << r.output;
+  // The first episode's camera view with the carpet grid and the tracked target (Fig. 1).
+  ASSERT_TRUE(std::filesystem::exists(dir + "/servo.camera.avi")) << r.output;
+  EXPECT_GT(std::filesystem::file_size(dir + "/servo.camera.avi"), 10000U);
 }
 
 TEST(Mobile, BadMobileScenariosAreRefusedNamingFileLineAndKey) {

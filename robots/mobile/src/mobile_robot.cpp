@@ -3,6 +3,10 @@
 #include <cmath>
 #include <numbers>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "mobile_video.hpp"
+#include "pursuit/core/base64.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/eval/plot.hpp"
 #include "pursuit/robots/mobile/mobile_controllers.hpp"
@@ -90,8 +94,9 @@ class MobileScenario final : public Scenario {
   std::unique_ptr<Evaluation> MakeEvaluation(int repeats) const override {
     return std::make_unique<MobileEvaluation>(repeats, ControlPeriodS());
   }
+  bool RecordsImages() const override { return true; }
   nlohmann::json Trace(const coord::CompletedEpisode& episode,
-                       const std::map<uint32_t, cv::Mat>& /*images*/) const override {
+                       const std::map<uint32_t, cv::Mat>& images) const override {
     nlohmann::json x = nlohmann::json::array(), y = nlohmann::json::array();
     nlohmann::json vetoes = nlohmann::json::array(), collisions = nlohmann::json::array();
     for (size_t t = 0; t < episode.rewards.size(); ++t) {
@@ -103,8 +108,21 @@ class MobileScenario final : public Scenario {
     }
     nlohmann::json outlines = nlohmann::json::array();
     for (const auto& o : outlines_) outlines.push_back({{"kind", o.kind}, {"values", o.values}});
+    // The camera frames by step, from the first (after the reset), as PNG.
+    nlohmann::json pngs = nlohmann::json::array();
+    for (uint32_t t = 0; t <= episode.rewards.size(); ++t) {
+      const auto image = images.find(t);
+      if (image == images.end()) {
+        pngs.push_back(nullptr);
+        continue;
+      }
+      std::vector<uint8_t> png;
+      cv::imencode(".png", image->second, png);
+      pngs.push_back(core::Base64Encode(png));
+    }
     return {{"x_m", x}, {"y_m", y}, {"vetoes", vetoes}, {"collisions", collisions},
-            {"outlines", outlines}};
+            {"outlines", outlines}, {"camera_png_base64", pngs},
+            {"control_hz", config_.control_hz}};
   }
 
  private:
@@ -166,7 +184,18 @@ std::vector<std::string> WritePathPlot(const std::string& prefix, const std::str
   spec.height = 720;
   const std::string path_png = prefix + "path.png";
   eval::WritePlotPng(path_png, spec, series);
-  return {path_png};
+  std::vector<std::string> written{path_png};
+  std::vector<cv::Mat> frames;
+  for (const auto& png : trace.value("camera_png_base64", nlohmann::json::array())) {
+    frames.push_back(png.is_string() ? cv::imdecode(core::Base64Decode(png.get<std::string>()),
+                                                    cv::IMREAD_COLOR)
+                                     : cv::Mat());
+  }
+  const std::string video = prefix + "camera.avi";
+  if (WriteCameraVideo(video, frames, trace.value("control_hz", 10.0)) > 0) {
+    written.push_back(video);
+  }
+  return written;
 }
 
 class MobileRobot final : public Robot {

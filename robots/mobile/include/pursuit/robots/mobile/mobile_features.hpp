@@ -45,6 +45,7 @@ class MobileFeatureExtractor {
   // `proprioception` = t, r, ts, rs (normalised). Throws std::invalid_argument for a frame that
   // is not CV_8UC3 or proprioception of another size.
   MobileFeatures Process(const cv::Mat& bgr, std::span<const double> proprioception);
+  const MobileFeatureConfig& Config() const { return config_; }
 
  private:
   bool StillAnObject(const cv::Mat& bgr, double u, double v) const;
