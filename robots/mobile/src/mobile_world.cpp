@@ -50,9 +50,9 @@ MobileWorld::MobileWorld(const Office& office, const MobileDriveConfig& drive,
   dJointSetLMotorNumAxes(motor_.get(), 2);
   // rel 1 anchors an axis to the body, but ODE takes it in world coordinates at this moment:
   // the body's x (rolling) and y (sideways) axes as they point now.
-  const double c = std::cos(start.yaw), s = std::sin(start.yaw);
-  dJointSetLMotorAxis(motor_.get(), 0, 1, c, s, 0.0);
-  dJointSetLMotorAxis(motor_.get(), 1, 1, -s, c, 0.0);
+  const double cos_yaw = std::cos(start.yaw), sin_yaw = std::sin(start.yaw);
+  dJointSetLMotorAxis(motor_.get(), 0, 1, cos_yaw, sin_yaw, 0.0);
+  dJointSetLMotorAxis(motor_.get(), 1, 1, -sin_yaw, cos_yaw, 0.0);
   dJointSetLMotorParam(motor_.get(), dParamFMax, drive_.drive_force_n);
   dJointSetLMotorParam(motor_.get(), dParamFMax2, kSidewaysForceN);
   dJointSetLMotorParam(motor_.get(), dParamVel2, 0.0);
