@@ -26,28 +26,31 @@ TEST(Mobile, TheHardwiredServoReachesItsTargetsThroughTheServices) {
   EXPECT_GT(std::filesystem::file_size(dir + "/servo.camera.avi"), 10000U);
 }
 
+// `pursuit train` of an experiment whose mobile/servo scenario has `scenario_yaml` (indented
+// under it); returns the experiment's path in `path`.
+CommandResult TrainServoWith(const std::string& name, const std::string& scenario_yaml,
+                             std::string& path) {
+  path = WriteFile(FreshDir(name) + "/bad.yaml",
+                   "name: x\n"
+                   "train: {scenario: mobile/servo, behaviour: wfnn}\n"
+                   "scenarios:\n"
+                   "  mobile/servo:\n" + scenario_yaml);
+  return RunCommand(Bin("pursuit") + " train " + path + " --out " + FreshDir(name + "-run") +
+                    " --domain 227");
+}
+
 TEST(Mobile, BadMobileScenariosAreRefusedNamingFileLineAndKey) {
-  const auto path = WriteFile(FreshDir("mobile-keys") + "/bad.yaml",
-                              "name: x\n"
-                              "train: {scenario: mobile/servo, behaviour: wfnn}\n"
-                              "scenarios:\n"
-                              "  mobile/servo:\n"
-                              "    layout: {pilars: 3}\n"
-                              "    camera: {pitch_deg: 120}\n");
-  const auto r = RunCommand(Bin("pursuit") + " train " + path + " --out " +
-                            FreshDir("mobile-bad-run") + " --domain 227");
+  std::string path;
+  const auto r = TrainServoWith("mobile-keys",
+                                "    layout: {pilars: 3}\n"
+                                "    camera: {pitch_deg: 120}\n",
+                                path);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(path + ":5: scenarios.mobile/servo.layout.pilars"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("scenarios.mobile/servo.camera.pitch_deg"), std::string::npos)
       << r.output;
-  const auto outside = WriteFile(FreshDir("mobile-target") + "/bad.yaml",
-                                 "name: x\n"
-                                 "train: {scenario: mobile/servo, behaviour: wfnn}\n"
-                                 "scenarios:\n"
-                                 "  mobile/servo: {target_px: [300, 20]}\n");
-  const auto t = RunCommand(Bin("pursuit") + " train " + outside + " --out " +
-                            FreshDir("mobile-target-run") + " --domain 227");
+  const auto t = TrainServoWith("mobile-target", "    target_px: [300, 20]\n", path);
   EXPECT_NE(t.exit_code, 0) << t.output;
   EXPECT_NE(t.output.find("target_px: (300, 20) is outside the 112 x 80 image"),
             std::string::npos)

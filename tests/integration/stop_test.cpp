@@ -32,11 +32,16 @@ constexpr double kStopWithinS = 6.0;
 constexpr double kStopWithinS = 3.0;
 #endif
 
-// Sends SIGINT once `ready` holds; the seconds until the command exited (its status in `rc`).
-double SecondsToStop(ChildProcess& command, const std::function<bool()>& ready, int& rc) {
+// Sends SIGINT once `ready` holds (`signals` times, 50 ms apart); the seconds from the first
+// signal until the command exited (its status in `rc`).
+double SecondsToStop(ChildProcess& command, const std::function<bool()>& ready, int& rc,
+                     int signals = 1) {
   EXPECT_TRUE(WaitUntil(ready, 120.0)) << "the phase to stop in never came";
   const auto signalled = std::chrono::steady_clock::now();
-  command.Signal(SIGINT);
+  for (int i = 0; i < signals; ++i) {
+    if (i > 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    command.Signal(SIGINT);
+  }
   const auto status = command.Wait(60.0);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
@@ -174,15 +179,10 @@ TEST(Stop, ASecondSigintEndsTheRunAtOnceAndItsServicesWithIt) {
                       "--log-level", "info", "--set", "train.episodes=400", "--set",
                       "train.episodes_per_batch=2", "--set", "services.simulators=1"},
                      out + "-train.log");
-  ASSERT_TRUE(WaitUntil([&] { return std::filesystem::exists(out + "/metrics.csv"); }, 120.0));
-  const auto signalled = std::chrono::steady_clock::now();
-  train.Signal(SIGINT);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  train.Signal(SIGINT);
-  const auto status = train.Wait(60.0);
-  const double s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
-  EXPECT_EQ(status.value_or(-1), 130) << ReadText(out + "-train.log");
+  int rc = 0;
+  const double s = SecondsToStop(
+      train, [&] { return std::filesystem::exists(out + "/metrics.csv"); }, rc, /*signals=*/2);
+  EXPECT_EQ(rc, 130) << ReadText(out + "-train.log");
   EXPECT_LT(s, kStopWithinS / 3.0) << ReadText(out + "-train.log");
   EXPECT_NE(ReadText(out + "-train.log").find("second signal"), std::string::npos);
   // The services end with their parent (they are told by PR_SET_PDEATHSIG).

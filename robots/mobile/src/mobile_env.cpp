@@ -151,9 +151,9 @@ struct MobileEnv::Impl {
     perception::CarpetGridProcessor probe(env_grid.Config());
     const auto result = probe.Process(camera.Render(office, pose));
     const auto p = camera.Project(pose, x, y, lc.object_height_m / 2);
+    const int col = static_cast<int>(p->u / (config.camera.width / 7.0));
+    const int row = static_cast<int>(p->v / (config.camera.height / 5.0));
     for (const auto& cell : result.targets) {
-      const int col = static_cast<int>(p->u / (config.camera.width / 7.0));
-      const int row = static_cast<int>(p->v / (config.camera.height / 5.0));
       if (cell.col == col && cell.row == row) return true;
     }
     office.objects.clear();
@@ -202,7 +202,10 @@ struct MobileEnv::Impl {
     reading.proprioception = {world->MeasuredTranslation() / d.max_translation_mps,
                               world->MeasuredRotation() / d.max_rotation_radps,
                               trace_t / d.max_translation_mps, trace_r / d.max_rotation_radps};
-    grid = env_grid.Process(image).processed;
+    // Table 1's carpet term is the only reader of the env's own grid: mobile/servo skips it.
+    if (config.task != MobileTask::kServo) grid = env_grid.Process(image).processed;
+    // The ring's readings of this state: the next step's veto and this step's ground truth.
+    ir = world->InfraRed();
     target = CurrentTarget(target_x, target_y);
   }
 
@@ -215,6 +218,7 @@ struct MobileEnv::Impl {
   cv::RNG noise_rng;
   SensorReading reading;
   perception::CarpetGrid grid{};
+  std::vector<double> ir;  // infra-red ranges in the current state
   double trace_t = 0, trace_r = 0;
   int target = -1;
   double target_x = 0, target_y = 0;
@@ -283,7 +287,7 @@ StepOutcome MobileEnv::Step(std::span<const double> action) {
   const double T = std::clamp(action[0], -1.0, 1.0) * d.max_translation_mps;
   const double R = std::clamp(action[1], -1.0, 1.0) * d.max_rotation_radps;
   const VetoedAction executed =
-      ApplyVeto(T, R, m.world->InfraRed(), m.world->MeasuredTranslation(), m.config.ir, d);
+      ApplyVeto(T, R, m.ir, m.world->MeasuredTranslation(), m.config.ir, d);
   m.vetoed = executed.vetoed;
   if (m.vetoed) {
     ++m.vetoes;
@@ -327,11 +331,7 @@ StepOutcome MobileEnv::Step(std::span<const double> action) {
   if (goal_now) m.reached_goal = true;
 
   const RewardTerms zero_servo{{"position", 0.0}, {"energy", 0.0}, {"servo_smooth", 0.0}};
-  const auto servo_terms = [&] {
-    RewardTerms terms = ServoRewardTerms(m.target_x, m.target_y, t, r, Tn, Rn, w);
-    terms[2].first = "servo_smooth";
-    return terms;
-  };
+  const auto servo_terms = [&] { return ServoRewardTerms(m.target_x, m.target_y, t, r, Tn, Rn, w); };
   switch (m.config.task) {
     case MobileTask::kWander:
       out.terms = WanderRewardTerms(m.grid, t, r, Tn, Rn, w);
@@ -373,7 +373,6 @@ const SensorReading& MobileEnv::Reading() const { return impl_->reading; }
 
 NamedValues MobileEnv::GroundTruth() const {
   const Impl& m = *impl_;
-  const auto ir = m.world->InfraRed();
   return {
       {"x_m", m.pose.x},
       {"y_m", m.pose.y},
@@ -386,7 +385,7 @@ NamedValues MobileEnv::GroundTruth() const {
       {"target_y", m.target >= 0 ? m.target_y : 0.0},
       {"at_goal", m.goal_steps >= m.config.goal_hold_steps ? 1.0 : 0.0},
       {"reached", static_cast<double>(m.reached)},
-      {"ir_min_m", *std::min_element(ir.begin(), ir.end())},
+      {"ir_min_m", *std::min_element(m.ir.begin(), m.ir.end())},
   };
 }
 
@@ -412,8 +411,6 @@ std::vector<MobileEnv::Outline> MobileEnv::Outlines() const {
   return out;
 }
 
-std::vector<double> MobileEnv::InfraRed() const { return impl_->world->InfraRed(); }
-int MobileEnv::Vetoes() const { return impl_->vetoes; }
 int MobileEnv::Collisions() const { return impl_->collisions; }
 
 }  // namespace pursuit::sim

@@ -20,7 +20,7 @@ RewardTerms ServoRewardTerms(double x, double y, double t, double r, double T, d
                              const MobileRewardWeights& w) {
   return {{"position", -w.position * (x * x + y * y)},
           {"energy", -w.energy * (T * T + R * R)},
-          {"smooth", -w.servo_smooth * ((T - t) * (T - t) + (R - r) * (R - r))}};
+          {"servo_smooth", -w.servo_smooth * ((T - t) * (T - t) + (R - r) * (R - r))}};
 }
 
 double Sum(const RewardTerms& terms) {

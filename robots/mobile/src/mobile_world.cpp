@@ -101,7 +101,6 @@ void MobileWorld::Substep(double dt, double translation_mps, double rotation_rad
   }
   dWorldStep(world_.get(), dt);
   dJointGroupEmpty(contacts_.get());
-  time_s_ += dt;
 }
 
 MobilePose MobileWorld::Pose() const {

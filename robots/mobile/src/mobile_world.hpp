@@ -31,14 +31,11 @@ class MobileWorld {
   MobilePose Pose() const;
   double MeasuredTranslation() const;  // encoder t: the body's velocity along its heading, m/s
   double MeasuredRotation() const;     // encoder r, rad/s
-  // Reference velocities the drive is ramping towards the command (acceleration-limited).
-  double ReferenceTranslation() const { return reference_t_; }
   // Touching an obstacle after the last Substep.
   bool InContact() const { return in_contact_; }
   // Range of each infra-red beam beyond the body's surface, m (range_m when nothing is seen).
   // Beam k points at k * 360 / beams degrees from the heading, counter-clockwise.
   std::vector<double> InfraRed() const;
-  double Time() const { return time_s_; }
 
  private:
   const Office& office_;
@@ -57,7 +54,6 @@ class MobileWorld {
   double reference_t_ = 0.0;
   double reference_r_ = 0.0;
   bool in_contact_ = false;
-  double time_s_ = 0.0;
 };
 
 }  // namespace pursuit::sim

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "../sim_test_util.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/robots/mobile/mobile_controllers.hpp"
 #include "pursuit/robots/mobile/mobile_features.hpp"
@@ -18,14 +19,7 @@ namespace pursuit::sim {
 namespace {
 
 using robots::mobile::BuildMobileScenario;
-
-double Truth(const Env& env, const std::string& name) {
-  for (const auto& [k, v] : env.GroundTruth()) {
-    if (k == name) return v;
-  }
-  ADD_FAILURE() << "no ground truth " << name;
-  return 0;
-}
+using testing::Truth;
 
 std::string Errors(const std::string& scenario, const std::string& yaml) {
   try {

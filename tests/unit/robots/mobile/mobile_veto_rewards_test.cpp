@@ -81,7 +81,7 @@ TEST(MobileRewards, ServoingPaysForPixelErrorEnergyAndSmoothness) {
   const auto terms = ServoRewardTerms(0.3, -0.4, 0.2, 0.0, 0.5, 0.5, w);
   EXPECT_DOUBLE_EQ(Term(terms, "position"), -(0.09 + 0.16));
   EXPECT_DOUBLE_EQ(Term(terms, "energy"), -0.1 * (0.25 + 0.25));
-  EXPECT_DOUBLE_EQ(Term(terms, "smooth"), -0.2 * (0.09 + 0.25));
+  EXPECT_DOUBLE_EQ(Term(terms, "servo_smooth"), -0.2 * (0.09 + 0.25));
   EXPECT_DOUBLE_EQ(Sum(terms), -(0.25) - 0.05 - 0.2 * 0.34);
 }
 

@@ -48,10 +48,7 @@ class MobileEnv final : public Env {
     std::vector<double> values;
   };
   std::vector<Outline> Outlines() const;
-  // Infra-red ranges now (for tests and the veto's log).
-  std::vector<double> InfraRed() const;
-  // Total vetoes and collisions since Reset.
-  int Vetoes() const;
+  // Collisions since Reset.
   int Collisions() const;
 
  private:

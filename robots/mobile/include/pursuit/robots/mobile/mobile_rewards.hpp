@@ -23,7 +23,8 @@ using RewardTerms = std::vector<std::pair<std::string, double>>;
 // Terms "carpet", "forward", "smooth" (weighted).
 RewardTerms WanderRewardTerms(const perception::CarpetGrid& carpet, double t, double r, double T,
                               double R, const MobileRewardWeights& w);
-// Terms "position", "energy", "smooth" (weighted).
+// Terms "position", "energy", "servo_smooth" (weighted; named apart from Table 1's "smooth",
+// since mobile/forage reports both tables' terms).
 RewardTerms ServoRewardTerms(double x, double y, double t, double r, double T, double R,
                              const MobileRewardWeights& w);
 double Sum(const RewardTerms& terms);
