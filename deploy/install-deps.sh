@@ -9,6 +9,7 @@ readonly kPackages=(
   libeigen3-dev libode-dev libopencv-dev
   libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  iproute2 openssl
 )
 
 missing=()

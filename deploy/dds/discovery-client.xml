@@ -1,34 +1,47 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  For networks where multicast is blocked: every Pursuit process becomes a client of a Fast DDS
-  Discovery Server. Start the server on one host (deploy/pursuit-discovery-server or
-    fastdds discovery -i 0 -l 0.0.0.0 -p 11811
-  ), set SERVER_HOST below to its address, and export on every host before starting services:
-    export FASTRTPS_DEFAULT_PROFILES_FILE=/path/to/deploy/dds/discovery-client.xml
-  The simpler alternative with the same effect is the environment variable
-    export ROS_DISCOVERY_SERVER=SERVER_HOST:11811
-  which Fast DDS 2.9 honours for every participant.
+  dds_profile "discovery-client": for networks where multicast is blocked. Every Pursuit process
+  is a client of one Fast DDS Discovery Server and learns of its peers from it; data then flows
+  by unicast UDP between the peers themselves. Start the server on one host:
+      fast-discovery-server -i 0 -l 10.0.0.1 -p 11811
+  and on every host, before any command or service:
+      export PURSUIT_DDS_PROFILE=discovery-client
+      export PURSUIT_DISCOVERY_SERVER=10.0.0.1:11811     (port optional, default 11811)
+  Pursuit fills in the server's address and port below from PURSUIT_DISCOVERY_SERVER (a host
+  name is resolved to its IPv4 address). The prefix is the one `-i 0` gives the server.
 -->
-<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <participant profile_name="pursuit_discovery_client" is_default_profile="true">
-    <rtps>
-      <builtin>
-        <discovery_config>
-          <discoveryProtocol>CLIENT</discoveryProtocol>
-          <discoveryServersList>
-            <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
-              <metatrafficUnicastLocatorList>
-                <locator>
-                  <udpv4>
-                    <address>SERVER_HOST</address>
-                    <port>11811</port>
-                  </udpv4>
-                </locator>
-              </metatrafficUnicastLocatorList>
-            </RemoteServer>
-          </discoveryServersList>
-        </discovery_config>
-      </builtin>
-    </rtps>
-  </participant>
-</profiles>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>pursuit_discovery_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="pursuit">
+      <rtps>
+        <userTransports>
+          <transport_id>pursuit_discovery_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator>
+                    <udpv4>
+                      <address>${PURSUIT_DISCOVERY_SERVER_ADDRESS}</address>
+                      <port>${PURSUIT_DISCOVERY_SERVER_PORT}</port>
+                    </udpv4>
+                  </locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>

@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   app.add_option("--lost-score", options.features.tracker.lost_score,
                  "correlation below which the target counts as lost")
       ->check(CLI::Range(-1.0, 1.0));
+  app.add_option("--simulators", options.simulators,
+                 "serve only the simulators whose id matches this glob (e.g. "
+                 "'simulator-hostA-*'; default: all)");
   CLI11_PARSE(app, argc, argv);
   options.service_id = flags.id;
   return RunServiceMain("pursuit-perception", flags, [&](pursuit::transport::Participant& p) {

@@ -9,7 +9,7 @@ pursuit_add_gtest(pursuit_robot_plugin_test LABEL integration TIMEOUT 300
   LIBS pursuit::services)
 
 set(cli_tests cli_train_test cli_bad_input_test services_test transport_test fault_test
-  resume_test recovery_test scale_test stop_test mobile_test)
+  resume_test recovery_test scale_test stop_test mobile_test multihost_test security_test)
 foreach(t IN LISTS cli_tests)
   pursuit_add_gtest(pursuit_${t} LABEL integration TIMEOUT 300
     SOURCES ${t}.cpp

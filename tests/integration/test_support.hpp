@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -60,6 +61,28 @@ CommandResult StatusUntil(const std::string& domain, const std::string& flags, A
                         " --wait 1.5");
     if (accept(r.output) || std::chrono::steady_clock::now() > until) return r;
   }
+}
+
+// Seconds since `start` when the train log first says `simulator` is gone (-1: never).
+inline double DetectedAfter(const std::string& train_log, std::chrono::system_clock::time_point start) {
+  std::ifstream in(train_log);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(" is gone; ") == std::string::npos) continue;
+    // "[hh:mm:ss.mmm] ..." in local time, like the signal's time below.
+    int h = 0, m = 0, sec = 0, ms = 0;
+    if (std::sscanf(line.c_str(), "[%d:%d:%d.%d]", &h, &m, &sec, &ms) != 4) continue;
+    const std::time_t t = std::chrono::system_clock::to_time_t(start);
+    std::tm local{};
+    ::localtime_r(&t, &local);
+    const double start_s = local.tm_hour * 3600.0 + local.tm_min * 60.0 + local.tm_sec +
+                           static_cast<double>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                   start.time_since_epoch())
+                                                   .count() %
+                                               1000) /
+                               1000.0;
+    return h * 3600.0 + m * 60.0 + sec + ms / 1000.0 - start_s;
+  }
+  return -1.0;
 }
 
 inline nlohmann::json ReadJson(const std::string& path) {

@@ -9,11 +9,14 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "pursuit/core/errors.hpp"
+#include "pursuit/transport/dds_profile.hpp"
 #include "pursuit/transport/shm_cleanup.hpp"
 
 namespace pursuit::transport {
 
 namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 eprosima::fastrtps::Duration_t Seconds(double s) {
@@ -35,6 +38,33 @@ void DisableIntraprocessDelivery() {
     eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
   });
 }
+
+// The participant QoS of `profile`. Fast DDS keeps loaded profiles for the life of the process
+// and refuses a second profile of the same name, so a process loads one profile, once.
+dds::DomainParticipantQos QosFromProfile(const DdsProfile& profile) {
+  static std::mutex mutex;
+  static std::string loaded;  // the profile's name, once loaded
+  std::lock_guard<std::mutex> lock(mutex);
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (loaded.empty()) {
+    if (factory->load_XML_profiles_string(profile.xml.c_str(), profile.xml.size()) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw core::UsageError(profile.source + " is not a valid Fast DDS XML profile (Fast DDS "
+                             "logs why above)");
+    }
+    loaded = profile.name;
+  } else if (loaded != profile.name) {
+    throw core::UsageError("this process runs under DDS profile '" + loaded +
+                           "' and cannot also use '" + profile.name + "'");
+  }
+  dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  if (factory->get_participant_qos_from_profile(kParticipantProfileName, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw core::UsageError(profile.source + " has no participant profile named '" +
+                           std::string(kParticipantProfileName) + "'");
+  }
+  return qos;
+}
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
@@ -43,10 +73,11 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     throw std::invalid_argument("DDS domain id " + std::to_string(options.domain_id) +
                                 " is out of range; accepted: [0, 232]");
   }
-  // Start from the factory's default, which honours an XML profile given through
-  // FASTRTPS_DEFAULT_PROFILES_FILE (e.g. deploy/dds/discovery-server.xml) and the
-  // ROS_DISCOVERY_SERVER environment variable.
-  dds::DomainParticipantQos qos = dds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+  // The process's DDS profile (dds_profile.hpp). Fast DDS still honours ROS_DISCOVERY_SERVER.
+  const std::string choice =
+      options.dds_profile.empty() ? DdsProfileFromEnvironment() : options.dds_profile;
+  dds::DomainParticipantQos qos =
+      QosFromProfile(ResolveDdsProfile(choice, ProfileVariables(options.name)));
   qos.name(options.name);
   // Never the port of a killed process (see shm_cleanup.hpp), unless the user's XML profile
   // fixed the id.
@@ -82,6 +113,32 @@ dds::Topic* Participant::CreateTopic(const std::string& name, const std::string&
   if (topic == nullptr) throw std::runtime_error("cannot create DDS topic " + name);
   topics_[name] = topic;
   return topic;
+}
+
+dds::Publisher* Participant::PublisherIn(const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return publisher_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto& publisher = partitioned_publishers_[partitions];
+  if (publisher == nullptr) {
+    dds::PublisherQos qos = dds::PUBLISHER_QOS_DEFAULT;
+    for (const auto& p : partitions) qos.partition().push_back(p.c_str());
+    publisher = participant_->create_publisher(qos);
+    if (publisher == nullptr) throw std::runtime_error("cannot create DDS publisher");
+  }
+  return publisher;
+}
+
+dds::Subscriber* Participant::SubscriberIn(const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return subscriber_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto& subscriber = partitioned_subscribers_[partitions];
+  if (subscriber == nullptr) {
+    dds::SubscriberQos qos = dds::SUBSCRIBER_QOS_DEFAULT;
+    for (const auto& p : partitions) qos.partition().push_back(p.c_str());
+    subscriber = participant_->create_subscriber(qos);
+    if (subscriber == nullptr) throw std::runtime_error("cannot create DDS subscriber");
+  }
+  return subscriber;
 }
 
 }  // namespace pursuit::transport

@@ -12,6 +12,7 @@
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
+#include "pursuit/transport/dds_profile.hpp"
 #include "pursuit/transport/shm_cleanup.hpp"
 
 namespace pursuit::services {
@@ -23,6 +24,26 @@ void AddCommonFlags(CLI::App& app, CommonFlags& flags) {
   app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app.add_option("--id", flags.id, "service id on the domain (default: <kind>-<host>-<pid>)");
+  flags.dds_profile = transport::DdsProfileFromEnvironment();
+  const CLI::Validator resolvable(
+      [](std::string& choice) -> std::string {
+        try {
+          // Files are checked when the participant, whose name picks its identity, is made.
+          transport::ResolveDdsProfile(choice, transport::ProfileVariables("pursuit"),
+                                       /*check_files=*/false);
+          return "";
+        } catch (const core::UsageError& e) {
+          return e.what();
+        }
+      },
+      "PROFILE");
+  app.add_option("--dds-profile", flags.dds_profile,
+                 "Fast DDS profile: " +
+                     core::JoinNames(transport::BuiltinDdsProfileNames()) +
+                     " (deploy/dds/<name>.xml) or an XML file; default: $PURSUIT_DDS_PROFILE or " +
+                     transport::kDefaultDdsProfile)
+      ->check(resolvable)
+      ->each([](const std::string& choice) { ::setenv(transport::kDdsProfileEnv, choice.c_str(), 1); });
 }
 
 void HandleStopSignals(std::function<void()> on_signal) {
@@ -94,7 +115,11 @@ int RunServiceMain(const std::string& program, const CommonFlags& flags,
       if (Service* s = running.load()) s->Stop();
     });
     CleanStaleSharedMemoryAtStart();
-    transport::Participant participant({flags.domain, program});
+    transport::ParticipantOptions participant_options;
+    participant_options.domain_id = flags.domain;
+    participant_options.name = program;
+    participant_options.dds_profile = flags.dds_profile;
+    transport::Participant participant(participant_options);
     std::unique_ptr<Service> service = make(participant);
     running = service.get();
     if (stop_early) service->Stop();

@@ -8,13 +8,23 @@
 
 namespace pursuit::services {
 
+namespace {
+// The simulators whose frames this perception takes: each simulator also publishes its frames in
+// a DDS partition named after its id (simulator_service.cpp), and partitions match by glob.
+std::vector<std::string> SimulatorPartitions(const std::string& simulators) {
+  if (simulators.empty()) return {};
+  return {simulators};
+}
+}  // namespace
+
 PerceptionService::PerceptionService(transport::Participant& participant,
                                      PerceptionOptions options)
     : id_(options.service_id.empty() ? MakeServiceId("perception") : options.service_id),
       options_(std::move(options)),
       observations_(participant, topics::kObservationBatchPrefix),
       reader_(participant, topics::kSensorBatch, transport::Purpose::kBatch,
-              [this](std::vector<msg::SensorBatch>&& b) { OnBatches(std::move(b)); }),
+              [this](std::vector<msg::SensorBatch>&& b) { OnBatches(std::move(b)); },
+              SimulatorPartitions(options_.simulators)),
       status_(participant, ServiceIdentity{id_, "perception", 0}, [this] { return CountersNow(); }) {}
 
 Counters PerceptionService::CountersNow() const {

@@ -18,7 +18,9 @@ SimulatorService::SimulatorService(transport::Participant& participant, Simulato
     : id_(options.service_id.empty() ? MakeServiceId("simulator") : options.service_id),
       options_(options),
       slots_(static_cast<size_t>(options.slots)),
-      sensors_(participant, topics::kSensorBatch, Purpose::kBatch),
+      // Also in a partition named after the simulator, so that a perception can serve some
+      // simulators only (perception_service.hpp, --simulators).
+      sensors_(participant, topics::kSensorBatch, Purpose::kBatch, {"", id_}),
       commands_(participant, topics::kEpisodeCommand, Purpose::kControl,
                 [this](std::vector<msg::EpisodeCommand>&& c) { OnCommands(std::move(c)); }),
       actions_(participant, topics::ActionTopic(id_), Purpose::kRouted,

@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace pursuit::transport {
 
@@ -26,6 +27,9 @@ struct ParticipantOptions {
   // lost both simulators of its run for good. 10 s outlasts any stall seen here.
   double lease_s = 10.0;
   double announcement_s = 0.5;
+  // A built-in DDS profile's name or an XML file (dds_profile.hpp); "" means
+  // $PURSUIT_DDS_PROFILE, or "local" without it.
+  std::string dds_profile = {};
 };
 
 class Participant {
@@ -50,6 +54,11 @@ class Participant {
     return CreateTopic(name, type_name);
   }
 
+  // The publisher (subscriber) whose PartitionQos is `partitions`, made on first use and owned
+  // by this participant; {} is the default partition's, Publisher() (Subscriber()).
+  eprosima::fastdds::dds::Publisher* PublisherIn(const std::vector<std::string>& partitions);
+  eprosima::fastdds::dds::Subscriber* SubscriberIn(const std::vector<std::string>& partitions);
+
   eprosima::fastdds::dds::DomainParticipant* Raw() { return participant_; }
   eprosima::fastdds::dds::Publisher* Publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* Subscriber() { return subscriber_; }
@@ -65,6 +74,8 @@ class Participant {
   std::mutex mutex_;
   std::map<std::string, bool> registered_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::map<std::vector<std::string>, eprosima::fastdds::dds::Publisher*> partitioned_publishers_;
+  std::map<std::vector<std::string>, eprosima::fastdds::dds::Subscriber*> partitioned_subscribers_;
 };
 
 }  // namespace pursuit::transport

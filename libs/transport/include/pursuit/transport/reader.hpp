@@ -33,14 +33,16 @@ class Reader {
         listener_(std::move(callback), nullptr, std::move(on_liveliness)) {
     Create(topic, purpose);
   }
+  // With `partitions` (DDS partition names, '*' and '?' as wildcards) the reader matches only
+  // the writers in a matching partition (writer.hpp): the others never send it a sample.
   Reader(Participant& participant, const std::string& topic, Purpose purpose,
-         BatchCallback callback)
+         BatchCallback callback, const std::vector<std::string>& partitions = {})
       : participant_(participant), listener_(nullptr, std::move(callback), nullptr) {
-    Create(topic, purpose);
+    Create(topic, purpose, partitions);
   }
   ~Reader() {
     reader_->set_listener(nullptr);
-    participant_.Subscriber()->delete_datareader(reader_);
+    subscriber_->delete_datareader(reader_);
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -48,9 +50,11 @@ class Reader {
   int MatchedWriters() const { return listener_.matched.load(); }
 
  private:
-  void Create(const std::string& topic, Purpose purpose) {
+  void Create(const std::string& topic, Purpose purpose,
+              const std::vector<std::string>& partitions = {}) {
     auto* t = participant_.template TopicFor<PubSubT>(topic);
-    reader_ = participant_.Subscriber()->create_datareader(t, ReaderQos(purpose), &listener_);
+    subscriber_ = participant_.SubscriberIn(partitions);
+    reader_ = subscriber_->create_datareader(t, ReaderQos(purpose), &listener_);
     if (reader_ == nullptr) throw std::runtime_error("cannot create DDS reader for " + topic);
   }
 
@@ -93,6 +97,7 @@ class Reader {
 
   Participant& participant_;
   Listener listener_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
 };
 

@@ -18,13 +18,21 @@ class Writer {
  public:
   using Sample = typename PubSubT::type;
 
-  Writer(Participant& participant, const std::string& topic, Purpose purpose)
-      : participant_(participant) {
+  // `partitions` (DDS partition names) add to the default partition, so that readers of the
+  // default one still match and a reader can also pick this writer out by name (reader.hpp).
+  Writer(Participant& participant, const std::string& topic, Purpose purpose,
+         const std::vector<std::string>& partitions = {})
+      : publisher_(participant.PublisherIn(partitions)) {
     auto* t = participant.template TopicFor<PubSubT>(topic);
-    writer_ = participant.Publisher()->create_datawriter(t, WriterQos(purpose), &listener_);
-    if (writer_ == nullptr) throw std::runtime_error("cannot create DDS writer for " + topic);
+    writer_ = publisher_->create_datawriter(t, WriterQos(purpose), &listener_);
+    // Under DDS Security, access control refuses a writer the identity may not publish.
+    if (writer_ == nullptr) {
+      throw std::runtime_error("cannot create DDS writer for " + topic +
+                               " (under the secure profile: is this identity permitted to publish "
+                               "it? see deploy/security/make-credentials.sh)");
+    }
   }
-  ~Writer() { participant_.Publisher()->delete_datawriter(writer_); }
+  ~Writer() { publisher_->delete_datawriter(writer_); }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
@@ -52,7 +60,7 @@ class Writer {
     std::atomic<int> matched{0};
   };
 
-  Participant& participant_;
+  eprosima::fastdds::dds::Publisher* publisher_;
   Listener listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };

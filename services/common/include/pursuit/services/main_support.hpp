@@ -18,6 +18,9 @@ struct CommonFlags {
   int domain = 0;  // default: $PURSUIT_DOMAIN or 0
   std::string log_level = "info";
   std::string id;  // service id; default derived from kind, host and pid
+  // Fast DDS profile, a built-in name or an XML file (transport/dds_profile.hpp). Given, it is
+  // also exported as PURSUIT_DDS_PROFILE, so that the services a command starts share it.
+  std::string dds_profile;  // default: $PURSUIT_DDS_PROFILE or "local"
 };
 
 void AddCommonFlags(CLI::App& app, CommonFlags& flags);

@@ -25,6 +25,10 @@ namespace pursuit::services {
 
 struct PerceptionOptions {
   std::string service_id;
+  // The simulators this perception serves, as a glob on their ids ("simulator-hostA-*"); empty:
+  // all. With one perception per simulator host, each serves its own host's simulators, and the
+  // others' frames are never sent to it (DDS partitions: it does not match their writers).
+  std::string simulators;
   robots::PerceptionOptions features;
 };
 

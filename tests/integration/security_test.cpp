@@ -1,0 +1,182 @@
+// DDS Security (deploy/security/make-credentials.sh, deploy/dds/secure.xml): a secure run
+// completes; a participant without credentials reads none of its experience and its actions reach
+// nobody; an authenticated identity without permission for a topic cannot write it. This test
+// process itself stays on the plain profile: it plays the participant without credentials.
+// Domains 170-172.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "pursuit/msg/controlPubSubTypes.h"
+#include "pursuit/msg/experiencePubSubTypes.h"
+#include "pursuit/msg/statusPubSubTypes.h"
+#include "pursuit/services/child_process.hpp"
+#include "pursuit/services/topics.hpp"
+#include "pursuit/transport/reader.hpp"
+#include "pursuit/transport/writer.hpp"
+#include "test_support.hpp"
+
+namespace pursuit::testing {
+namespace {
+
+using services::ChildProcess;
+
+const std::string kExperiment = SourceDir() + "/deploy/experiments/head-tpm.yaml";
+
+// Made once per test process.
+const std::string& Credentials() {
+  static const std::string dir = [] {
+    const std::string d = FreshDir("security-credentials");
+    const auto r =
+        RunCommand(SourceDir() + "/deploy/security/make-credentials.sh " + d);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return d;
+  }();
+  return dir;
+}
+
+std::vector<std::string> SecureEnv(const std::string& identity = "") {
+  std::vector<std::string> env{"/usr/bin/env", "PURSUIT_DDS_PROFILE=secure",
+                               "PURSUIT_SECURITY_DIR=" + Credentials()};
+  if (!identity.empty()) env.push_back("PURSUIT_IDENTITY=" + identity);
+  return env;
+}
+
+std::vector<std::string> Secure(std::vector<std::string> argv, const std::string& identity = "") {
+  auto full = SecureEnv(identity);
+  full.insert(full.end(), argv.begin(), argv.end());
+  return full;
+}
+
+std::string Shell(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const auto& a : argv) out += "'" + a + "' ";
+  return out;
+}
+
+// Services on `domain` under the secure profile; the simulator is "simulator-secure".
+std::vector<ChildProcess> SecureServices(const std::string& domain, const std::string& logs) {
+  std::filesystem::create_directories(logs);
+  std::vector<ChildProcess> p;
+  p.emplace_back(Secure({Bin("pursuit-simulator"), "--domain", domain, "--slots", "2", "--id",
+                         "simulator-secure"}),
+                 logs + "/simulator.log");
+  for (const char* s : {"pursuit-perception", "pursuit-learner", "pursuit-evaluator"}) {
+    p.emplace_back(Secure({Bin(s), "--domain", domain}), logs + "/" + s + ".log");
+  }
+  return p;
+}
+
+double StepsPerSecond(const nlohmann::json& report) {
+  return report["env_steps"].get<double>() / report["train_s"].get<double>();
+}
+
+TEST(Security, ASecureRunCompletesWithEveryTransitionCountedOnce) {
+  const std::string out = FreshDir("security-run");
+  const auto train = RunCommand(Shell(Secure({Bin("pursuit"), "train", kExperiment, "--domain",
+                                              "170", "--out", out, "--set", "train.episodes=8",
+                                              "--set", "eval.scenarios=[head/static]", "--set",
+                                              "eval.episodes=2"})));
+  ASSERT_EQ(train.exit_code, 0) << train.output;
+  const auto report = ReadJson(out + "/report.json");
+  const auto& t = report["transitions"];
+  EXPECT_EQ(report["episodes"], 8);
+  EXPECT_EQ(t["published"], report["env_steps"]);
+  EXPECT_EQ(t["received_by_learners"], report["env_steps"]);
+  EXPECT_EQ(t["duplicates_at_learners"], 0);
+  EXPECT_TRUE(report["eval"].contains("head/static")) << report.dump();
+  // The same run in the clear, for the figure only (docs/results/multihost.md measures it).
+  const std::string plain_out = FreshDir("security-plain-run");
+  const auto plain = RunCommand(Bin("pursuit") + " train " + kExperiment +
+                                " --domain 170 --out " + plain_out +
+                                " --set train.episodes=8 --set eval.scenarios=[]");
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  std::printf("secure %.0f steps/s, plain %.0f steps/s\n", StepsPerSecond(report),
+              StepsPerSecond(ReadJson(plain_out + "/report.json")));
+}
+
+TEST(Security, AParticipantWithoutCredentialsReadsNoExperienceAndItsActionsReachNobody) {
+  const std::string out = FreshDir("security-intruder");
+  auto services = SecureServices("171", out + "-logs");
+  // The intruder: this process, plain profile, on the same domain, reading experience and status
+  // and writing actions to the secure simulator.
+  transport::Participant intruder({171, "intruder"});
+  std::atomic<int> experience{0}, statuses{0};
+  transport::Reader<msg::ExperiencePubSubType> experience_reader(
+      intruder, services::topics::kExperience, transport::Purpose::kExperience,
+      [&](msg::Experience&&) { ++experience; });
+  transport::Reader<msg::ServiceStatusPubSubType> status_reader(
+      intruder, services::topics::kStatus, transport::Purpose::kHeartbeat,
+      [&](msg::ServiceStatus&&) { ++statuses; });
+  transport::Writer<msg::ActionBatchPubSubType> actions(
+      intruder, services::topics::ActionTopic("simulator-secure"), transport::Purpose::kRouted);
+  ChildProcess train(Secure({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "171",
+                             "--out", out, "--set", "train.episodes=4", "--set",
+                             "eval.scenarios=[]"}),
+                     out + "-train.log");
+  std::optional<int> rc;
+  int writes = 0;
+  while (!(rc = train.Wait(0.05))) {
+    msg::ActionBatch batch;
+    batch.simulator_id("simulator-secure");
+    for (uint32_t env = 0; env < 2; ++env) {
+      msg::ActionRow row;
+      row.env_id(env);
+      row.values({1e6f, -1e6f});
+      batch.rows().push_back(row);
+    }
+    actions.Write(batch);
+    ++writes;
+    ASSERT_LT(writes, 4000) << "the secure run did not end";
+  }
+  ASSERT_EQ(*rc, 0) << ReadText(out + "-train.log");
+  const auto report = ReadJson(out + "/report.json");
+  EXPECT_EQ(report["episodes"], 4);
+  EXPECT_EQ(report["transitions"]["received_by_learners"], report["env_steps"]);
+  std::printf("intruder wrote %d action batches; matched %d readers, read %d experience and %d "
+              "status samples\n",
+              writes, actions.MatchedReaders(), experience.load(), statuses.load());
+  EXPECT_EQ(experience.load(), 0);
+  EXPECT_EQ(statuses.load(), 0);
+  EXPECT_EQ(actions.MatchedReaders(), 0);
+  EXPECT_EQ(experience_reader.MatchedWriters(), 0);
+}
+
+TEST(Security, AnIdentityWithoutPermissionForATopicCannotWriteIt) {
+  const std::string out = FreshDir("security-observer");
+  auto services = SecureServices("172", out + "-logs");
+  // pursuit-observer may read service status: it is let in and sees the services...
+  const auto status = StatusUntil(
+      "172", "",
+      [](const std::string& o) { return o.find("4 service(s)") != std::string::npos; }, 60.0);
+  (void)status;  // the plain `pursuit status` of StatusUntil must see none: checked below
+  CommandResult observed;
+  WaitUntil(
+      [&] {
+        observed = RunCommand(Shell(Secure({Bin("pursuit"), "status", "--domain", "172", "--wait",
+                                            "1.5"},
+                                           "pursuit-observer")));
+        return observed.output.find("4 service(s)") != std::string::npos;
+      },
+      60.0);
+  EXPECT_NE(observed.output.find("4 service(s)"), std::string::npos) << observed.output;
+  EXPECT_NE(status.output.find("0 service(s)"), std::string::npos)
+      << "a participant without credentials saw the secure services:\n" << status.output;
+  // ...but may not publish episode commands: its coordinator cannot make the writer.
+  const auto train = RunCommand(Shell(Secure({Bin("pursuit"), "train", kExperiment, "--attach",
+                                              "--domain", "172", "--out", out, "--set",
+                                              "train.episodes=2", "--set", "eval.scenarios=[]"},
+                                             "pursuit-observer")));
+  EXPECT_NE(train.exit_code, 0) << train.output;
+  EXPECT_NE(train.output.find("cannot create DDS writer"), std::string::npos) << train.output;
+  EXPECT_NE(train.output.find("permitted"), std::string::npos) << train.output;
+}
+
+}  // namespace
+}  // namespace pursuit::testing
