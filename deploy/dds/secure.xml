@@ -18,30 +18,30 @@
             <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
             <property>
               <name>dds.sec.auth.builtin.PKI-DH.identity_ca</name>
-              <value>file:${PURSUIT_SECURITY_DIR}/ca.pem</value>
+              <value>file://${PURSUIT_SECURITY_DIR}/ca.pem</value>
             </property>
             <property>
               <name>dds.sec.auth.builtin.PKI-DH.identity_certificate</name>
-              <value>file:${PURSUIT_SECURITY_DIR}/${PURSUIT_IDENTITY}/cert.pem</value>
+              <value>file://${PURSUIT_SECURITY_DIR}/${PURSUIT_IDENTITY}/cert.pem</value>
             </property>
             <property>
               <name>dds.sec.auth.builtin.PKI-DH.private_key</name>
-              <value>file:${PURSUIT_SECURITY_DIR}/${PURSUIT_IDENTITY}/key.pem</value>
+              <value>file://${PURSUIT_SECURITY_DIR}/${PURSUIT_IDENTITY}/key.pem</value>
             </property>
             <property>
               <name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value>
             </property>
             <property>
               <name>dds.sec.access.builtin.Access-Permissions.permissions_ca</name>
-              <value>file:${PURSUIT_SECURITY_DIR}/ca.pem</value>
+              <value>file://${PURSUIT_SECURITY_DIR}/ca.pem</value>
             </property>
             <property>
               <name>dds.sec.access.builtin.Access-Permissions.governance</name>
-              <value>file:${PURSUIT_SECURITY_DIR}/governance.p7s</value>
+              <value>file://${PURSUIT_SECURITY_DIR}/governance.p7s</value>
             </property>
             <property>
               <name>dds.sec.access.builtin.Access-Permissions.permissions</name>
-              <value>file:${PURSUIT_SECURITY_DIR}/permissions.p7s</value>
+              <value>file://${PURSUIT_SECURITY_DIR}/permissions.p7s</value>
             </property>
             <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
           </properties>

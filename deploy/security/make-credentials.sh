@@ -88,8 +88,8 @@ validity="<validity><not_before>2020-01-01T00:00:00</not_before><not_after>2099-
       $validity
       <allow_rule>
         <domains><id_range><min>0</min><max>232</max></id_range></domains>
-        <publish><topics><topic>*</topic></topics></publish>
-        <subscribe><topics><topic>*</topic></topics></subscribe>
+        <publish><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></publish>
+        <subscribe><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>

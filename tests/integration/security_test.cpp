@@ -2,7 +2,7 @@
 // completes; a participant without credentials reads none of its experience and its actions reach
 // nobody; an authenticated identity without permission for a topic cannot write it. This test
 // process itself stays on the plain profile: it plays the participant without credentials.
-// Domains 170-172.
+// Domains 176-178.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -80,7 +80,7 @@ double StepsPerSecond(const nlohmann::json& report) {
 TEST(Security, ASecureRunCompletesWithEveryTransitionCountedOnce) {
   const std::string out = FreshDir("security-run");
   const auto train = RunCommand(Shell(Secure({Bin("pursuit"), "train", kExperiment, "--domain",
-                                              "170", "--out", out, "--set", "train.episodes=8",
+                                              "176", "--out", out, "--set", "train.episodes=8",
                                               "--set", "eval.scenarios=[head/static]", "--set",
                                               "eval.episodes=2"})));
   ASSERT_EQ(train.exit_code, 0) << train.output;
@@ -94,7 +94,7 @@ TEST(Security, ASecureRunCompletesWithEveryTransitionCountedOnce) {
   // The same run in the clear, for the figure only (docs/results/multihost.md measures it).
   const std::string plain_out = FreshDir("security-plain-run");
   const auto plain = RunCommand(Bin("pursuit") + " train " + kExperiment +
-                                " --domain 170 --out " + plain_out +
+                                " --domain 176 --out " + plain_out +
                                 " --set train.episodes=8 --set eval.scenarios=[]");
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
   std::printf("secure %.0f steps/s, plain %.0f steps/s\n", StepsPerSecond(report),
@@ -103,10 +103,10 @@ TEST(Security, ASecureRunCompletesWithEveryTransitionCountedOnce) {
 
 TEST(Security, AParticipantWithoutCredentialsReadsNoExperienceAndItsActionsReachNobody) {
   const std::string out = FreshDir("security-intruder");
-  auto services = SecureServices("171", out + "-logs");
+  auto services = SecureServices("177", out + "-logs");
   // The intruder: this process, plain profile, on the same domain, reading experience and status
   // and writing actions to the secure simulator.
-  transport::Participant intruder({171, "intruder"});
+  transport::Participant intruder({177, "intruder"});
   std::atomic<int> experience{0}, statuses{0};
   transport::Reader<msg::ExperiencePubSubType> experience_reader(
       intruder, services::topics::kExperience, transport::Purpose::kExperience,
@@ -116,7 +116,7 @@ TEST(Security, AParticipantWithoutCredentialsReadsNoExperienceAndItsActionsReach
       [&](msg::ServiceStatus&&) { ++statuses; });
   transport::Writer<msg::ActionBatchPubSubType> actions(
       intruder, services::topics::ActionTopic("simulator-secure"), transport::Purpose::kRouted);
-  ChildProcess train(Secure({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "171",
+  ChildProcess train(Secure({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "177",
                              "--out", out, "--set", "train.episodes=4", "--set",
                              "eval.scenarios=[]"}),
                      out + "-train.log");
@@ -150,27 +150,24 @@ TEST(Security, AParticipantWithoutCredentialsReadsNoExperienceAndItsActionsReach
 
 TEST(Security, AnIdentityWithoutPermissionForATopicCannotWriteIt) {
   const std::string out = FreshDir("security-observer");
-  auto services = SecureServices("172", out + "-logs");
+  auto services = SecureServices("178", out + "-logs");
   // pursuit-observer may read service status: it is let in and sees the services...
-  const auto status = StatusUntil(
-      "172", "",
-      [](const std::string& o) { return o.find("4 service(s)") != std::string::npos; }, 60.0);
-  (void)status;  // the plain `pursuit status` of StatusUntil must see none: checked below
   CommandResult observed;
   WaitUntil(
       [&] {
-        observed = RunCommand(Shell(Secure({Bin("pursuit"), "status", "--domain", "172", "--wait",
+        observed = RunCommand(Shell(Secure({Bin("pursuit"), "status", "--domain", "178", "--wait",
                                             "1.5"},
                                            "pursuit-observer")));
         return observed.output.find("4 service(s)") != std::string::npos;
       },
       60.0);
   EXPECT_NE(observed.output.find("4 service(s)"), std::string::npos) << observed.output;
-  EXPECT_NE(status.output.find("0 service(s)"), std::string::npos)
-      << "a participant without credentials saw the secure services:\n" << status.output;
+  // (a participant without credentials, meanwhile, sees none of them)
+  const auto plain = RunCommand(Bin("pursuit") + " status --domain 178 --wait 1.5");
+  EXPECT_NE(plain.output.find("0 service(s)"), std::string::npos) << plain.output;
   // ...but may not publish episode commands: its coordinator cannot make the writer.
   const auto train = RunCommand(Shell(Secure({Bin("pursuit"), "train", kExperiment, "--attach",
-                                              "--domain", "172", "--out", out, "--set",
+                                              "--domain", "178", "--out", out, "--set",
                                               "train.episodes=2", "--set", "eval.scenarios=[]"},
                                              "pursuit-observer")));
   EXPECT_NE(train.exit_code, 0) << train.output;

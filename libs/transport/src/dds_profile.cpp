@@ -109,12 +109,12 @@ std::string ExpandVariables(const std::string& text, const std::string& source,
 }
 
 namespace {
-// Every "file:PATH" the expanded profile names must exist: Fast DDS would only log that it cannot
-// create the participant.
+// Every "file://PATH" the expanded profile names must exist: Fast DDS would only log that it
+// cannot create the participant. (Fast DDS 2.9 takes no other form of file URI.)
 void CheckNamedFiles(const DdsProfile& profile) {
   size_t at = 0;
-  while ((at = profile.xml.find("file:", at)) != std::string::npos) {
-    at += 5;
+  while ((at = profile.xml.find("file://", at)) != std::string::npos) {
+    at += 7;
     const auto end = profile.xml.find_first_of("<\" \n", at);
     const std::string path = profile.xml.substr(at, end - at);
     if (!std::filesystem::is_regular_file(path)) {

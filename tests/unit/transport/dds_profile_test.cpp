@@ -89,7 +89,7 @@ TEST(DdsProfile, TheSecureProfileNamesTheIdentitysCredentialsAndChecksThem) {
   ::unsetenv("PURSUIT_IDENTITY");
   ::setenv("PURSUIT_SECURITY_DIR", dir.c_str(), 1);
   const DdsProfile p = ResolveDdsProfile("secure", ProfileVariables("pursuit-learner"));
-  EXPECT_NE(p.xml.find("file:" + dir.string() + "/pursuit-learner/cert.pem"), std::string::npos);
+  EXPECT_NE(p.xml.find("file://" + dir.string() + "/pursuit-learner/cert.pem"), std::string::npos);
   // Another participant's identity has no credentials there: the error names the file.
   const std::string e = ErrorOf([] { ResolveDdsProfile("secure", ProfileVariables("pursuit-eval")); });
   EXPECT_NE(e.find("pursuit-eval/cert.pem"), std::string::npos) << e;

@@ -45,7 +45,7 @@ std::string ExpandVariables(const std::string& text, const std::string& source,
 
 // `choice` is a built-in name or a path to an XML file; "" means kDefaultDdsProfile. Throws
 // core::UsageError when it is neither (listing the built-in names), a variable is missing, or
-// (with `check_files`) a file:PATH the profile names, such as a certificate, does not exist.
+// (with `check_files`) a file://PATH the profile names, such as a certificate, does not exist.
 DdsProfile ResolveDdsProfile(const std::string& choice, const Lookup& lookup,
                              bool check_files = true);
 
