@@ -16,6 +16,10 @@
       <transport_descriptor>
         <transport_id>pursuit_discovery_udp</transport_id>
         <type>UDPv4</type>
+        <!-- A simulator's step carries all its frames (2 x 19 KB for the head): bigger socket
+             buffers lose fewer of their fragments (the kernel caps them at rmem_max/wmem_max). -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="pursuit">

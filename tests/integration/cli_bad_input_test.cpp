@@ -255,5 +255,34 @@ TEST(CliBadInput, CheckpointOfAnotherStateSizeIsRefused) {
   EXPECT_NE(snake.output.find("checkpoint " + path), std::string::npos) << snake.output;
 }
 
+TEST(CliBadInput, AnUnknownDdsProfileListsTheBuiltinOnes) {
+  const auto r = RunCommand(Bin("pursuit") + " status --dds-profile udpp --wait 0.1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("'udpp' is neither a built-in profile (local, udp, discovery-client, "
+                          "secure) nor a readable XML file"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(CliBadInput, AProfileMissingItsSettingsNamesThem) {
+  // From the environment, as a service started by systemd gets it.
+  auto r = RunCommand("env -u PURSUIT_DISCOVERY_SERVER PURSUIT_DDS_PROFILE=discovery-client " +
+                      Bin("pursuit-simulator") + " --domain 144");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("needs the environment variable PURSUIT_DISCOVERY_SERVER_ADDRESS (set "
+                          "PURSUIT_DISCOVERY_SERVER=host[:port]"),
+            std::string::npos)
+      << r.output;
+  r = RunCommand("env PURSUIT_DDS_PROFILE=secure PURSUIT_SECURITY_DIR=/nonexistent " +
+                 Bin("pursuit") + " status --domain 144 --wait 0.1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("names /nonexistent/ca.pem, which does not exist"), std::string::npos)
+      << r.output;
+  r = RunCommand("env PURSUIT_DDS_PROFILE=discovery-client PURSUIT_DISCOVERY_SERVER=10.0.0.1:x " +
+                 Bin("pursuit") + " status --domain 144 --wait 0.1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("expected host[:port]"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace pursuit::testing
