@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -29,16 +30,20 @@ using services::ChildProcess;
 
 const std::string kExperiment = SourceDir() + "/deploy/experiments/head-tpm.yaml";
 
-// Made once per test process.
-const std::string& Credentials() {
-  static const std::string dir = [] {
-    const std::string d = FreshDir("security-credentials");
-    const auto r =
-        RunCommand(SourceDir() + "/deploy/security/make-credentials.sh " + d);
+// Made once per test process, in a directory of its own (ctest runs these tests in parallel),
+// removed when the process ends.
+struct CredentialsDir {
+  std::string path = FreshDir("security-credentials-" + std::to_string(::getpid()));
+  CredentialsDir() {
+    const auto r = RunCommand(SourceDir() + "/deploy/security/make-credentials.sh " + path);
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    return d;
-  }();
-  return dir;
+  }
+  ~CredentialsDir() { std::filesystem::remove_all(path); }
+};
+
+const std::string& Credentials() {
+  static const CredentialsDir dir;
+  return dir.path;
 }
 
 std::vector<std::string> SecureEnv(const std::string& identity = "") {
