@@ -76,36 +76,29 @@ cat > governance.xml <<'XML'
 </dds>
 XML
 
-validity="<validity><not_before>2020-01-01T00:00:00</not_before><not_after>2099-12-31T23:59:59</not_after></validity>"
+# grant IDENTITY RULES: IDENTITY may do RULES (publish/subscribe elements) on every domain.
+grant() {
+  cat <<XML
+    <grant name="$1">
+      <subject_name>CN=$1, O=Pursuit Lab, C=XX</subject_name>
+      <validity><not_before>2020-01-01T00:00:00</not_before><not_after>2099-12-31T23:59:59</not_after></validity>
+      <allow_rule>
+        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+        $2
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+XML
+}
+# Simulators publish frames in a partition named after them: the services need partition '*'.
+every_topic='<publish><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></publish>
+        <subscribe><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></subscribe>'
 {
   echo '<?xml version="1.0" encoding="UTF-8"?>'
   echo '<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">'
   echo '  <permissions>'
-  for id in "${kServices[@]}"; do
-    cat <<XML
-    <grant name="$id">
-      <subject_name>CN=$id, O=Pursuit Lab, C=XX</subject_name>
-      $validity
-      <allow_rule>
-        <domains><id_range><min>0</min><max>232</max></id_range></domains>
-        <publish><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></publish>
-        <subscribe><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></subscribe>
-      </allow_rule>
-      <default>DENY</default>
-    </grant>
-XML
-  done
-  cat <<XML
-    <grant name="$kObserver">
-      <subject_name>CN=$kObserver, O=Pursuit Lab, C=XX</subject_name>
-      $validity
-      <allow_rule>
-        <domains><id_range><min>0</min><max>232</max></id_range></domains>
-        <subscribe><topics><topic>pursuit/service_status</topic></topics></subscribe>
-      </allow_rule>
-      <default>DENY</default>
-    </grant>
-XML
+  for id in "${kServices[@]}"; do grant "$id" "$every_topic"; done
+  grant "$kObserver" '<subscribe><topics><topic>pursuit/service_status</topic></topics></subscribe>'
   echo '  </permissions>'
   echo '</dds>'
 } > permissions.xml
