@@ -48,13 +48,15 @@ across_hosts() {  # robot hosts
       --simulators "simulator-sim$i" >"$work/perception$i.log" 2>&1 &
     pids+=($!)
   done
-  for s in pursuit-learner pursuit-evaluator; do
-    "$lab" exec "$prefix" ctl "$bin/$s" --domain $domain >"$work/$s.log" 2>&1 &
-    pids+=($!)
-  done
-  sleep 3
   local args
   if [ "$robot" = head ]; then args=("${head_args[@]}"); else args=("${snake_args[@]}"); fi
+  # An attached learner learns as its own --experiment says (the snake's 4 PPO iterations).
+  "$lab" exec "$prefix" ctl "$bin/pursuit-learner" --domain $domain --experiment "${args[@]}" \
+    >"$work/learner.log" 2>&1 &
+  pids+=($!)
+  "$lab" exec "$prefix" ctl "$bin/pursuit-evaluator" --domain $domain >"$work/evaluator.log" 2>&1 &
+  pids+=($!)
+  sleep 3
   "$lab" exec "$prefix" ctl "$bin/pursuit" train "${args[@]}" --attach --domain $domain \
     --out "$work/$robot-$hosts" >"$work/$robot-$hosts.log" 2>&1
   echo "| $robot | $hosts | $(rate "$work/$robot-$hosts") |"
