@@ -92,9 +92,10 @@ std::string Quoted(const std::vector<std::string>& argv) {
   return out;
 }
 
-// The simulators `pursuit status` on host ctl sees on `domain`, by id, with their steps.
-std::map<std::string, double> SimulatorSteps(const Lab& lab, const std::vector<std::string>& env,
-                                             const std::string& domain) {
+// One counter of the services of `kind` that `pursuit status` on host ctl sees on `domain`, by id.
+std::map<std::string, double> CounterByService(const Lab& lab, const std::vector<std::string>& env,
+                                               const std::string& domain, const std::string& kind,
+                                               const std::string& counter) {
   const auto r = RunCommand(Quoted(lab.On("ctl", env,
                                           {Bin("pursuit"), "status", "--domain", domain, "--json",
                                            "--wait", "1.5"})));
@@ -102,11 +103,17 @@ std::map<std::string, double> SimulatorSteps(const Lab& lab, const std::vector<s
   const auto start = r.output.find('[');
   if (start == std::string::npos) return steps;
   for (const auto& s : nlohmann::json::parse(r.output.substr(start), nullptr, false)) {
-    if (s.is_object() && s["kind"] == "simulator") {
-      steps[s["service_id"].get<std::string>()] = s["counters"]["steps"].get<double>();
+    if (s.is_object() && s["kind"] == kind) {
+      steps[s["service_id"].get<std::string>()] = s["counters"][counter].get<double>();
     }
   }
   return steps;
+}
+
+// The simulators on `domain`, by id, with their steps.
+std::map<std::string, double> SimulatorSteps(const Lab& lab, const std::vector<std::string>& env,
+                                             const std::string& domain) {
+  return CounterByService(lab, env, domain, "simulator", "steps");
 }
 
 // Simulator and perception on both simulator hosts, learner and evaluator on ctl.
@@ -120,7 +127,7 @@ void StartServices(Lab& lab, const std::vector<std::string>& env, const std::str
               logs + "/simulator-" + host + ".log");
     lab.Start(host, env,
               {Bin("pursuit-perception"), "--domain", domain, "--simulators",
-               "simulator-" + host},
+               "simulator-" + host, "--id", "perception-" + host},
               logs + "/perception-" + host + ".log");
   }
   for (const char* s : {"pursuit-learner", "pursuit-evaluator"}) {
@@ -174,6 +181,16 @@ void TrainUsingBothHosts(Lab& lab, const std::vector<std::string>& env, const st
   std::printf("\n");
   ASSERT_EQ(steps.size(), 2u);
   for (const auto& [id, n] : steps) EXPECT_GT(n, 0) << id << " ran no step";
+  // Each perception processed its own host's frames only: a frame per step, and one more per
+  // episode start (the reset), never the other host's.
+  auto frames = CounterByService(lab, env, domain, "perception", "frames");
+  for (const std::string host : {"sima", "simb"}) {
+    const double own = steps.at("simulator-" + host);
+    std::printf("perception-%s: %.0f frames for its simulator's %.0f steps\n", host.c_str(),
+                frames["perception-" + host], own);
+    EXPECT_GE(frames["perception-" + host], own);
+    EXPECT_LE(frames["perception-" + host], own + kEpisodes * 2);
+  }
 }
 
 TEST(MultiHost, ARunUsesTheSimulatorsOfBothHostsOverUdp) {
@@ -220,9 +237,13 @@ TEST(MultiHost, ACutLinkToOneSimulatorHostIsSurvivedAndEveryTransitionCountedOnc
   const std::vector<std::string> env{"PURSUIT_DDS_PROFILE=udp"};
   StartServices(lab, env, "231", out + "-logs");
   ASSERT_TRUE(BothSimulatorsSeen(lab, env, "231")) << "ctl never saw both simulator hosts";
-  // Long episodes, so that the cut lands in the middle of one.
+  // Long episodes (1,800 steps, 2-4 s each here), so that the cut lands in the middle of one:
+  // with 30 s ones the run was sometimes over before the status query saw simulator-sima step.
+  constexpr int kEpisodeS = 120;
   auto& train = lab.Start("ctl", env,
-                          TrainArgs("231", out, {"--set", "scenarios.head/swing.episode_s=30"}),
+                          TrainArgs("231", out,
+                                    {"--set", "scenarios.head/swing.episode_s=" +
+                                                  std::to_string(kEpisodeS)}),
                           out + "-train.log");
   ASSERT_TRUE(WaitUntil([&] { return SimulatorSteps(lab, env, "231")["simulator-sima"] > 0; },
                         120.0))
@@ -239,9 +260,9 @@ TEST(MultiHost, ACutLinkToOneSimulatorHostIsSurvivedAndEveryTransitionCountedOnc
   const auto report = ReadJson(out + "/report.json");
   const auto& t = report["transitions"];
   EXPECT_EQ(report["episodes"], kEpisodes);
-  EXPECT_EQ(report["env_steps"], kEpisodes * 30 * 15);
-  EXPECT_EQ(t["published"], kEpisodes * 30 * 15);
-  EXPECT_EQ(t["received_by_learners"], kEpisodes * 30 * 15);
+  EXPECT_EQ(report["env_steps"], kEpisodes * kEpisodeS * 15);
+  EXPECT_EQ(t["published"], kEpisodes * kEpisodeS * 15);
+  EXPECT_EQ(t["received_by_learners"], kEpisodes * kEpisodeS * 15);
   EXPECT_EQ(t["duplicates_at_learners"], 0);
   EXPECT_GE(t["retried_attempts"], 1);  // the cut host's episodes ran again on the other
 }
