@@ -86,17 +86,11 @@ class Lab {
   std::deque<ChildProcess> processes_;
 };
 
-std::string Quoted(const std::vector<std::string>& argv) {
-  std::string out;
-  for (const auto& a : argv) out += "'" + a + "' ";
-  return out;
-}
-
 // One counter of the services of `kind` that `pursuit status` on host ctl sees on `domain`, by id.
 std::map<std::string, double> CounterByService(const Lab& lab, const std::vector<std::string>& env,
                                                const std::string& domain, const std::string& kind,
                                                const std::string& counter) {
-  const auto r = RunCommand(Quoted(lab.On("ctl", env,
+  const auto r = RunCommand(ShellCommand(lab.On("ctl", env,
                                           {Bin("pursuit"), "status", "--domain", domain, "--json",
                                            "--wait", "1.5"})));
   std::map<std::string, double> steps;
@@ -151,13 +145,13 @@ std::vector<std::string> TrainArgs(const std::string& domain, const std::string&
   return argv;
 }
 
-// Every transition of every episode committed once.
-void ExpectExactlyOnce(const nlohmann::json& report) {
+// Every transition of every episode (of `steps_per_episode` steps) committed once.
+void ExpectExactlyOnce(const nlohmann::json& report, int steps_per_episode = kStepsPerEpisode) {
   const auto& t = report["transitions"];
   EXPECT_EQ(report["episodes"], kEpisodes);
-  EXPECT_EQ(report["env_steps"], kEpisodes * kStepsPerEpisode);
-  EXPECT_EQ(t["published"], kEpisodes * kStepsPerEpisode);
-  EXPECT_EQ(t["received_by_learners"], kEpisodes * kStepsPerEpisode);
+  EXPECT_EQ(report["env_steps"], kEpisodes * steps_per_episode);
+  EXPECT_EQ(t["published"], kEpisodes * steps_per_episode);
+  EXPECT_EQ(t["received_by_learners"], kEpisodes * steps_per_episode);
   EXPECT_EQ(t["duplicates_at_learners"], 0);
   EXPECT_EQ(t["failed_episodes"], 0);
 }
@@ -258,13 +252,8 @@ TEST(MultiHost, ACutLinkToOneSimulatorHostIsSurvivedAndEveryTransitionCountedOnc
   std::printf("cut link detected after %.2f s\n", detected);
   EXPECT_GT(detected, 0.0) << "the run never noticed the cut host";
   const auto report = ReadJson(out + "/report.json");
-  const auto& t = report["transitions"];
-  EXPECT_EQ(report["episodes"], kEpisodes);
-  EXPECT_EQ(report["env_steps"], kEpisodes * kEpisodeS * 15);
-  EXPECT_EQ(t["published"], kEpisodes * kEpisodeS * 15);
-  EXPECT_EQ(t["received_by_learners"], kEpisodes * kEpisodeS * 15);
-  EXPECT_EQ(t["duplicates_at_learners"], 0);
-  EXPECT_GE(t["retried_attempts"], 1);  // the cut host's episodes ran again on the other
+  ExpectExactlyOnce(report, kEpisodeS * 15);
+  EXPECT_GE(report["transitions"]["retried_attempts"], 1);  // the cut host's episodes ran again on the other
 }
 
 }  // namespace

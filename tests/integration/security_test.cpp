@@ -59,12 +59,6 @@ std::vector<std::string> Secure(std::vector<std::string> argv, const std::string
   return full;
 }
 
-std::string Shell(const std::vector<std::string>& argv) {
-  std::string out;
-  for (const auto& a : argv) out += "'" + a + "' ";
-  return out;
-}
-
 // Services on `domain` under the secure profile; the simulator is "simulator-secure".
 std::vector<ChildProcess> SecureServices(const std::string& domain, const std::string& logs) {
   std::filesystem::create_directories(logs);
@@ -84,7 +78,7 @@ double StepsPerSecond(const nlohmann::json& report) {
 
 TEST(Security, ASecureRunCompletesWithEveryTransitionCountedOnce) {
   const std::string out = FreshDir("security-run");
-  const auto train = RunCommand(Shell(Secure({Bin("pursuit"), "train", kExperiment, "--domain",
+  const auto train = RunCommand(ShellCommand(Secure({Bin("pursuit"), "train", kExperiment, "--domain",
                                               "176", "--out", out, "--set", "train.episodes=8",
                                               "--set", "eval.scenarios=[head/static]", "--set",
                                               "eval.episodes=2"})));
@@ -160,7 +154,7 @@ TEST(Security, AnIdentityWithoutPermissionForATopicCannotWriteIt) {
   CommandResult observed;
   WaitUntil(
       [&] {
-        observed = RunCommand(Shell(Secure({Bin("pursuit"), "status", "--domain", "178", "--wait",
+        observed = RunCommand(ShellCommand(Secure({Bin("pursuit"), "status", "--domain", "178", "--wait",
                                             "1.5"},
                                            "pursuit-observer")));
         return observed.output.find("4 service(s)") != std::string::npos;
@@ -171,7 +165,7 @@ TEST(Security, AnIdentityWithoutPermissionForATopicCannotWriteIt) {
   const auto plain = RunCommand(Bin("pursuit") + " status --domain 178 --wait 1.5");
   EXPECT_NE(plain.output.find("0 service(s)"), std::string::npos) << plain.output;
   // ...but may not publish episode commands: its coordinator cannot make the writer.
-  const auto train = RunCommand(Shell(Secure({Bin("pursuit"), "train", kExperiment, "--attach",
+  const auto train = RunCommand(ShellCommand(Secure({Bin("pursuit"), "train", kExperiment, "--attach",
                                               "--domain", "178", "--out", out, "--set",
                                               "train.episodes=2", "--set", "eval.scenarios=[]"},
                                              "pursuit-observer")));

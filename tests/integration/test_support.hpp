@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace pursuit::testing {
 
@@ -23,6 +24,13 @@ struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr together
 };
+
+// `argv` as one shell command line, each argument single-quoted (none may hold a quote).
+inline std::string ShellCommand(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const auto& a : argv) out += "'" + a + "' ";
+  return out;
+}
 
 inline CommandResult RunCommand(const std::string& command) {
   CommandResult r;
@@ -68,7 +76,7 @@ inline double DetectedAfter(const std::string& train_log, std::chrono::system_cl
   std::ifstream in(train_log);
   for (std::string line; std::getline(in, line);) {
     if (line.find(" is gone; ") == std::string::npos) continue;
-    // "[hh:mm:ss.mmm] ..." in local time, like the signal's time below.
+    // "[hh:mm:ss.mmm] ..." in local time, like `start` (when the fault was made) below.
     int h = 0, m = 0, sec = 0, ms = 0;
     if (std::sscanf(line.c_str(), "[%d:%d:%d.%d]", &h, &m, &sec, &ms) != 4) continue;
     const std::time_t t = std::chrono::system_clock::to_time_t(start);

@@ -9,7 +9,6 @@
 // names the profile and the variable.
 
 #include <functional>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
