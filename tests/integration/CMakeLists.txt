@@ -9,7 +9,8 @@ pursuit_add_gtest(pursuit_robot_plugin_test LABEL integration TIMEOUT 300
   LIBS pursuit::services)
 
 set(cli_tests cli_train_test cli_bad_input_test services_test transport_test fault_test
-  resume_test recovery_test scale_test stop_test mobile_test multihost_test security_test)
+  resume_test recovery_test scale_test stop_test mobile_test multihost_test security_test
+  hostile_peer_test)
 foreach(t IN LISTS cli_tests)
   pursuit_add_gtest(pursuit_${t} LABEL integration TIMEOUT 300
     SOURCES ${t}.cpp
@@ -20,3 +21,8 @@ foreach(t IN LISTS cli_tests)
   # The tests run the real binaries.
   add_dependencies(pursuit_${t} pursuit)
 endforeach()
+
+# The hostile participant of hostile_peer_test (rogue_peer.cpp): a tool of the tests, not shipped.
+add_executable(pursuit_rogue_peer rogue_peer.cpp)
+target_link_libraries(pursuit_rogue_peer PRIVATE pursuit::services pursuit::warnings)
+add_dependencies(pursuit_hostile_peer_test pursuit_rogue_peer)

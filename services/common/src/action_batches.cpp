@@ -4,10 +4,11 @@
 
 namespace pursuit::services {
 
-void AppendRowsToAnswer(const msg::ObservationBatch& batch, std::vector<PendingObservation>& out) {
+void AppendRowsToAnswer(const msg::ObservationBatch& batch, std::vector<PendingObservation>& out,
+                        transport::WriterId writer) {
   for (const auto& row : batch.rows()) {
     if (row.terminal() || !row.has_features()) continue;
-    out.push_back({batch.simulator_id(), batch.frame_publish_ns(), row, 0.0});
+    out.push_back({batch.simulator_id(), batch.frame_publish_ns(), row, 0.0, writer});
   }
 }
 
@@ -24,8 +25,11 @@ void ActionBatches::Add(const PendingObservation& answered, msg::ActionRow actio
 size_t ActionBatches::Send() {
   size_t rows = 0;
   for (auto& [simulator, batch] : batches_) {
-    rows += batch.rows().size();
-    writers_.Write(simulator, batch);
+    if (writers_.Write(simulator, batch)) {
+      rows += batch.rows().size();
+    } else {
+      refused_ += batch.rows().size();
+    }
   }
   batches_.clear();
   return rows;

@@ -9,7 +9,9 @@
 
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/logging.hpp"
+#include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
+#include "pursuit/services/sample_limits.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -23,11 +25,30 @@ EpisodeRunner::EpisodeRunner(transport::Participant& participant, const PeerDire
       counters_{.max_policy_version = options_.version_floor},
       commands_(participant, topics::kEpisodeCommand, Purpose::kControl),
       observations_(participant, topics::ObservationTopic(options_.actor), Purpose::kRouted,
-                    [this](msg::ObservationBatch&& b) {
-                      if (running_) events_.Push(std::move(b));
+                    [this](std::vector<msg::ObservationBatch>&& batches,
+                           std::vector<transport::WriterId>&& writers) {
+                      for (size_t i = 0; i < batches.size(); ++i) {
+                        OnBatch(std::move(batches[i]), writers[i]);
+                      }
                     }) {}
 
 EpisodeRunner::~EpisodeRunner() = default;
+
+void EpisodeRunner::OnBatch(msg::ObservationBatch&& batch, transport::WriterId writer) {
+  if (!running_) return;
+  {
+    // Only batches with rows of the current run are queued: the topic carries anybody's.
+    std::lock_guard<std::mutex> lock(owner_mutex_);
+    bool ours = false;
+    for (const auto& row : batch.rows()) ours = ours || row.owner() == queued_owner_;
+    if (!ours) return;
+  }
+  if (events_.Size() >= kMaxQueuedBatches) {
+    ++dropped_batches_;  // a flood: the run's own rows come again as its episodes are re-run
+    return;
+  }
+  events_.Push({std::move(batch), writer});
+}
 
 std::string EpisodeRunner::NewOwnerId() {
   static std::atomic<uint64_t> runners{0};
@@ -100,11 +121,21 @@ struct EpisodeRunner::RunState {
   void Close(const coord::EpisodeKey& key) {
     env_of.erase(key);
     running.erase(key);
+    rows.erase(key);
   }
+  // What the rows of an open attempt must be: the step of the next, the sizes of their features
+  // and of the actions in their step results (-1: not known, the scenario could not be built).
+  struct RowsSoFar {
+    uint32_t next_step = 0;
+    int features = -1;
+    int action = -1;
+    transport::WriterId writer = 0;  // of its first row (0: none yet)
+  };
   coord::EpisodeScheduler scheduler;
   coord::TransitionAssembler assembler;
   std::map<coord::EpisodeKey, coord::Assignment> running;  // open attempts, to stop them
   std::map<coord::EpisodeKey, uint32_t> env_of;             // open attempt -> env id
+  std::map<coord::EpisodeKey, RowsSoFar> rows;
 };
 
 void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
@@ -118,6 +149,10 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
   // lost reuses episode ids and attempt numbers) are stale here and to a learner that gets them
   // late, from its topic's history.
   owner_ = NewOwnerId();
+  {
+    std::lock_guard<std::mutex> lock(owner_mutex_);
+    queued_owner_ = owner_;
+  }
   events_.Drain();
   running_ = true;
   struct NotRunning {
@@ -148,8 +183,13 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
       }
       continue;
     }
-    std::deque<msg::ObservationBatch> batches = events_.Drain();
-    batches.push_front(std::move(*first));
+    std::deque<Sourced> sourced = events_.Drain();
+    sourced.push_front(std::move(*first));
+    std::deque<msg::ObservationBatch> batches;
+    for (auto& b : sourced) {
+      Admit(state, b);
+      batches.push_back(std::move(b.batch));
+    }
     if (hooks.on_observations) hooks.on_observations(batches);
     const double t = core::MonotonicSeconds();
     last_progress = t;
@@ -158,8 +198,9 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
     }
     HandOver(state, on_episode, hooks);
   }
-  counters_.duplicates = state.assembler.Duplicates();
-  counters_.stale = state.assembler.Stale() + foreign_rows_;
+  counters_.duplicates = state.assembler.Duplicates() + repeated_rows_;
+  counters_.stale = state.assembler.Stale() + foreign_rows_ + stale_rows_;
+  counters_.refused = refused_rows_;
 }
 
 void EpisodeRunner::Schedule(RunState& state, double now) {
@@ -173,6 +214,8 @@ void EpisodeRunner::Schedule(RunState& state, double now) {
     const coord::EpisodeKey key{a.spec.episode_id, a.attempt};
     state.assembler.Expect(key, a.env_id);
     state.env_of[key] = a.env_id;
+    const auto [features, action] = SizesOf(a.spec);
+    state.rows[key] = {0, features, action, 0};
     state.running[key] = a;
     Dispatch(a);
   }
@@ -190,11 +233,77 @@ void EpisodeRunner::Schedule(RunState& state, double now) {
   }
 }
 
-void EpisodeRunner::Apply(RunState& state, const msg::ObservationRow& row, double t) {
+std::pair<int, int> EpisodeRunner::SizesOf(const coord::EpisodeSpec& spec) {
+  const std::string key = spec.scenario + "\n" + spec.scenario_yaml;
+  auto it = scenario_sizes_.find(key);
+  if (it == scenario_sizes_.end()) {
+    std::pair<int, int> found{-1, -1};
+    try {
+      const auto scenario = robots::Robots().Build(spec.scenario, spec.scenario_yaml, "episode");
+      found = {scenario->Observation().size, scenario->Action().Size()};
+    } catch (const std::exception&) {  // the simulator says why, in the episode's last row
+    }
+    it = scenario_sizes_.emplace(key, found).first;
+  }
+  return it->second;
+}
+
+bool EpisodeRunner::Admissible(RunState& state, const msg::ObservationRow& row,
+                               transport::WriterId writer) {
   if (row.owner() != owner_) {  // another runner's episode (e.g. one before this process)
     ++foreign_rows_;
-    return;
+    return false;
   }
+  auto open = state.rows.find(KeyOf(row));
+  if (open == state.rows.end()) {  // an attempt not running: given up, finished, or unknown
+    ++stale_rows_;
+    return false;
+  }
+  RunState::RowsSoFar& so_far = open->second;
+  const msg::StepResult& result = row.result();
+  // The rows of an attempt come in step order, one per step; a scenario that could not start
+  // ends its attempt with a row of step 1.
+  const bool start_failed = so_far.next_step == 0 && row.step() == 1 && result.present() &&
+                            result.status() != 0 && !row.has_features();
+  if (row.step() < so_far.next_step) {
+    ++repeated_rows_;
+    return false;
+  }
+  const bool sizes_ok =
+      (!row.has_features() || so_far.features < 0 ||
+       static_cast<int>(row.features().size()) == so_far.features) &&
+      (!result.present() || result.status() != 0 || so_far.action < 0 ||
+       static_cast<int>(result.action().size()) == so_far.action);
+  const bool finite = AllFinite(row.features()) && std::isfinite(result.reward()) &&
+                      AllFinite(result.action());
+  // An attempt's rows come from one writer: the perception that sent its first.
+  const bool same_writer = so_far.writer == 0 || so_far.writer == writer;
+  if ((row.step() != so_far.next_step && !start_failed) || !sizes_ok || !finite || !same_writer) {
+    if (LogThisRefusal(++refused_rows_)) {
+      core::Logger("runner")->warn(
+          "refusing a row of episode {} attempt {}: step {} (expected {}), {} feature(s) "
+          "(expected {}), {} action value(s) (expected {}){}{}",
+          row.episode_id(), row.attempt(), row.step(), so_far.next_step, row.features().size(),
+          so_far.features, result.action().size(), so_far.action,
+          finite ? "" : ", NaN/inf values", same_writer ? "" : ", from another writer");
+    }
+    return false;
+  }
+  so_far.next_step = row.step() + 1;
+  so_far.writer = writer;
+  return true;
+}
+
+void EpisodeRunner::Admit(RunState& state, Sourced& sourced) {
+  auto& rows = sourced.batch.rows();
+  rows.erase(std::remove_if(rows.begin(), rows.end(),
+                            [&](const msg::ObservationRow& row) {
+                              return !Admissible(state, row, sourced.writer);
+                            }),
+             rows.end());
+}
+
+void EpisodeRunner::Apply(RunState& state, const msg::ObservationRow& row, double t) {
   const coord::EpisodeKey key = KeyOf(row);
   auto env = state.env_of.find(key);
   if (env != state.env_of.end()) state.scheduler.Touch(env->second, key, t);

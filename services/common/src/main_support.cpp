@@ -1,5 +1,6 @@
 #include "pursuit/services/main_support.hpp"
 
+#include <malloc.h>
 #include <pthread.h>
 #include <sys/prctl.h>
 #include <unistd.h>
@@ -71,6 +72,12 @@ void HandleStopSignals(std::function<void()> on_signal) {
 }
 
 int GuardedMain(const std::string& program, const std::function<int()>& body) {
+  // Blocks of 1 MiB and more are mapped on their own and given back to the system when freed.
+  // glibc's default raises that threshold after each such block is freed, and then serves the
+  // next large samples from the heap, which it keeps: a peer that sent oversize batches left
+  // perception at 1.8 GiB where with a fixed threshold it stays at 0.1 GiB (hostile-peer test).
+  constexpr int kMapBlocksFromBytes = 1 << 20;
+  ::mallopt(M_MMAP_THRESHOLD, kMapBlocksFromBytes);
   try {
     return body();
   } catch (const core::UsageError& e) {

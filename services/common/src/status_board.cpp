@@ -3,10 +3,12 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <iterator>
 
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/msg/schema_hash.hpp"
+#include "pursuit/services/sample_limits.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -81,9 +83,21 @@ PeerDirectory::PeerDirectory(transport::Participant& participant)
 void PeerDirectory::OnStatus(msg::ServiceStatus&& status) {
   std::lock_guard<std::mutex> lock(mutex_);
   const bool known = peers_.count(status.service_id()) != 0;
+  if (!known && peers_.size() >= kMaxPeers) {
+    // Anybody can announce services: peers long silent make room, and beyond the limit a new
+    // one is not listed (counted).
+    const double now = core::MonotonicSeconds();
+    for (auto it = peers_.begin(); it != peers_.end();) {
+      it = now - it->second.last_seen_s > kForgetPeerS ? peers_.erase(it) : std::next(it);
+    }
+    if (peers_.size() >= kMaxPeers) {
+      ++unlisted_;
+      return;
+    }
+  }
   PeerInfo& info = peers_[status.service_id()];
   info.schema_ok = status.schema_hash() == our_hash_;
-  if (!info.schema_ok && !known) {
+  if (!info.schema_ok && !known && LogThisRefusal(++mismatches_)) {
     core::Logger("peers")->error(
         "refusing {} '{}' (host {}, pid {}): its message schema hash {} differs from ours {}; "
         "rebuild it from the same IDL",
@@ -119,7 +133,7 @@ std::vector<PeerInfo> PeerDirectory::All() const {
 
 size_t PeerDirectory::Refused() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  size_t n = 0;
+  size_t n = unlisted_;
   for (const auto& [id, info] : peers_) n += info.schema_ok ? 0 : 1;
   return n;
 }

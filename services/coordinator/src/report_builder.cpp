@@ -58,6 +58,7 @@ nlohmann::json ReportBuilder::TransitionsJson(const TrainingTally& tally, uint64
       {"retried_attempts", counters.retried},
       {"duplicates_dropped", counters.duplicates},
       {"late_samples_dropped", counters.stale},
+      {"refused_rows", counters.refused},
       {"max_policy_version", counters.max_policy_version},
       {"version_regressions", counters.version_regressions}};
   if (!streaming_) {

@@ -49,8 +49,11 @@ TrainingRun::TrainingRun(transport::Participant& participant, const Experiment& 
       publisher_(participant, id_, sync_replay_, stop, [this] { return watch_.Lost(); }),
       status_(participant, ServiceIdentity{id_, "coordinator", 0},
               [this] {
+                // (The runner's refusals are in report.json: the runner is made later, on
+                // the run's thread.)
                 return Counters{
-                    {"transitions_published", static_cast<double>(publisher_.Published())}};
+                    {"transitions_published", static_cast<double>(publisher_.Published())},
+                    {"refused_peers", static_cast<double>(peers_.Refused())}};
               }),
       bar_(streaming_ ? "train (ppo iterations)" : "train",
            streaming_ ? experiment.learner.ppo_iterations : episode_count_),

@@ -12,6 +12,7 @@
 #include "pursuit/robots/policies.hpp"
 #include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
+#include "pursuit/services/sample_limits.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -57,7 +58,7 @@ EvaluatorService::EvaluatorService(transport::Participant& participant, Evaluato
       options_(options),
       peers_(participant),
       runner_(participant, peers_, RunnerOptions{id_, options.lease_s, 0.0}),
-      actions_out_(participant, topics::kActionBatchPrefix),
+      actions_out_(participant, topics::kActionBatchPrefix, kMaxSimulatorRoutes),
       status_(participant, ServiceIdentity{id_, "evaluator", 0}, [this] { return CountersNow(); }) {
   // Created last: requests may arrive as soon as it exists.
   replier_ =
@@ -110,6 +111,13 @@ RunHooks EvaluatorService::ActingHooks(learn::Policy& policy, Recording& recordi
       AppendRowsToAnswer(b, rows);
       for (const auto& row : b.rows()) Record(row, recording);
     }
+    // The runner took only rows of its open attempts; their features must also fit the policy.
+    const auto misfit = [&](const PendingObservation& r) {
+      return static_cast<int>(r.row.features().size()) != policy.ObservationSize();
+    };
+    const auto first_misfit = std::remove_if(rows.begin(), rows.end(), misfit);
+    refused_observations_ += static_cast<uint64_t>(rows.end() - first_misfit);
+    rows.erase(first_misfit, rows.end());
     if (rows.empty()) return;
     std::vector<const msg::ObservationRow*> acting;
     acting.reserve(rows.size());
@@ -121,6 +129,7 @@ RunHooks EvaluatorService::ActingHooks(learn::Policy& policy, Recording& recordi
                  MakeActionRow(*acting[i], out, static_cast<Eigen::Index>(i), policy.Version()));
     }
     actions_ += answer.Send();
+    refused_routes_ += answer.Refused();
   };
   return hooks;
 }
@@ -135,7 +144,12 @@ void EvaluatorService::Record(const msg::ObservationRow& row, Recording& recordi
 Counters EvaluatorService::CountersNow() const {
   return {{"requests", static_cast<double>(requests_.load())},
           {"episodes", static_cast<double>(episodes_.load())},
-          {"actions", static_cast<double>(actions_.load())}};
+          {"actions", static_cast<double>(actions_.load())},
+          {"refused_rows", static_cast<double>(runner_.RefusedRows())},
+          {"dropped_batches", static_cast<double>(runner_.DroppedBatches())},
+          {"refused_observations", static_cast<double>(refused_observations_.load())},
+          {"refused_routes", static_cast<double>(refused_routes_.load())},
+          {"refused_peers", static_cast<double>(peers_.Refused())}};
 }
 
 void EvaluatorService::Run() {

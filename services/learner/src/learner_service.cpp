@@ -10,6 +10,7 @@
 #include "pursuit/robots/policies.hpp"
 #include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
+#include "pursuit/services/sample_limits.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -53,7 +54,7 @@ std::vector<std::string> HostedBehaviours(const std::vector<std::string>& asked)
 
 LearnerService::LearnerService(transport::Participant& participant, LearnerOptions options)
     : id_(options.service_id.empty() ? MakeServiceId("learner") : options.service_id),
-      actions_out_(participant, topics::kActionBatchPrefix) {
+      actions_out_(participant, topics::kActionBatchPrefix, kMaxSimulatorRoutes) {
   origin_.experiment = options.experiment_name;
   origin_.experiment_yaml = options.experiment_yaml;
   origin_.trained_scenario = options.trained_scenario;
@@ -73,7 +74,9 @@ LearnerService::LearnerService(transport::Participant& participant, LearnerOptio
       [this](msg::EpisodeCommand&& c) { OnCommand(std::move(c)); });
   observation_reader_ = std::make_unique<transport::Reader<msg::ObservationBatchPubSubType>>(
       participant, topics::ObservationTopic(topics::kLearnerActor), Purpose::kRouted,
-      [this](std::vector<msg::ObservationBatch>&& b) { OnObservations(std::move(b)); });
+      [this](std::vector<msg::ObservationBatch>&& b, std::vector<transport::WriterId>&& w) {
+        OnObservations(std::move(b), w);
+      });
   experience_reader_ = std::make_unique<transport::Reader<msg::ExperiencePubSubType>>(
       participant, topics::kExperience, Purpose::kExperience,
       [this](msg::Experience&& e) { OnExperience(std::move(e)); });
@@ -114,28 +117,86 @@ void LearnerService::WorkLoop(Hosted& hosted) {
 void LearnerService::OnExperience(msg::Experience&& e) {
   const double now = core::MonotonicSeconds();
   std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<learn::ExperienceStep> fresh;
+  std::vector<const msg::Transition*> fresh;
   fresh.reserve(e.transitions().size());
+  size_t refused = 0;
   for (const auto& t : e.transitions()) {
+    // (A service that hosts only hand-coded controllers takes any well-formed transition.)
+    bool fits_one = learners_.empty() && Fits(t, -1, 0);
+    for (const auto& [name, hosted] : learners_) {
+      const learn::LearnerSpec spec = hosted.learner->Spec();
+      fits_one = fits_one || Fits(t, spec.observation_size, spec.action_low.size());
+    }
+    if (!fits_one) {
+      ++refused;
+      if (LogThisRefusal(++refused_transitions_)) {
+        core::Logger("learner")->warn(
+            "refusing transition of episode {} step {}: no hosted learner takes its sizes "
+            "({} observation, {} action values) or it has NaN/inf values",
+            t.episode_id(), t.step(), t.observation().size(), t.action().size());
+      }
+      continue;
+    }
     if (!seen_transitions_.FirstTime(t.episode_id(), t.attempt(), t.step())) {
       ++duplicate_transitions_;
       continue;
     }
-    fresh.push_back(ToStep(t));
+    fresh.push_back(&t);
   }
   for (auto& [name, hosted] : learners_) {
     try {
+      const learn::LearnerSpec spec = hosted.learner->Spec();
       bool updated = false;
-      for (const auto& step : fresh) {
-        updated = hosted.learner->Receive(step, e.replay_at_barrier(), now) || updated;
+      for (const auto* t : fresh) {
+        if (!Fits(*t, spec.observation_size, spec.action_low.size())) continue;
+        updated = hosted.learner->Receive(ToStep(*t), e.replay_at_barrier(), now) || updated;
       }
       if (updated) ReleaseHeld(hosted);
     } catch (const std::exception& ex) {  // never across the DDS callback
       core::Logger("learner")->error("{}: {}", name, ex.what());
     }
   }
-  transitions_ += e.transitions().size();
+  transitions_ += e.transitions().size() - refused;  // (duplicates included)
   ++experience_batches_;
+}
+
+bool LearnerService::Fits(const msg::Transition& t, int observation_size, size_t action_size) {
+  const bool sizes = observation_size < 0 ||  // any sizes, as long as they agree
+                     (static_cast<int>(t.observation().size()) == observation_size &&
+                      static_cast<int>(t.next_observation().size()) == observation_size &&
+                      t.action().size() == action_size);
+  const bool agree = t.observation().size() == t.next_observation().size();
+  return sizes && agree && t.step() < kMaxEpisodeSteps && std::isfinite(t.reward()) &&
+         AllFinite(t.observation()) && AllFinite(t.next_observation()) && AllFinite(t.action());
+}
+
+bool LearnerService::NextStepOf(EnvEpisode& episode, const PendingObservation& obs) {
+  const msg::ObservationRow& row = obs.row;
+  // A repeated or skipped step, or a row that claims another simulator than the episode's.
+  if (row.step() != episode.next_step || obs.simulator_id != episode.command.simulator_id()) {
+    ++out_of_order_observations_;
+    return false;
+  }
+  // An episode's rows come from one writer, the perception that sent its first.
+  if (episode.writer != 0 && obs.writer != episode.writer) {
+    ++foreign_observations_;
+    return false;
+  }
+  episode.writer = obs.writer;
+  episode.next_step = row.step() + 1;
+  episode.last_used = ++tick_;
+  return true;
+}
+
+bool LearnerService::UsableFeatures(const msg::ObservationRow& row, int size) {
+  if (static_cast<int>(row.features().size()) == size && AllFinite(row.features())) return true;
+  if (LogThisRefusal(++refused_observations_)) {
+    core::Logger("learner")->warn(
+        "refusing observation of episode {} step {}: {} feature(s){}, the policy takes {}",
+        row.episode_id(), row.step(), row.features().size(),
+        AllFinite(row.features()) ? "" : " with NaN/inf", size);
+  }
+  return false;
 }
 
 void LearnerService::ReleaseHeld(Hosted& hosted) {
@@ -143,7 +204,7 @@ void LearnerService::ReleaseHeld(Hosted& hosted) {
   std::vector<PendingObservation> held = std::move(hosted.held);
   hosted.held.clear();
   hosted.held_count = 0;
-  if (!held.empty()) ActOn(held);
+  if (!held.empty()) ActOn(held, /*taken_in=*/true);
 }
 
 learn::Policy& LearnerService::PolicyFor(const std::string& behaviour,
@@ -200,7 +261,7 @@ void LearnerService::ActPolicy(learn::Policy& policy,
   }
 }
 
-void LearnerService::ActOn(std::vector<PendingObservation>& batch) {
+void LearnerService::ActOn(std::vector<PendingObservation>& batch, bool taken_in) {
   // Group rows by policy so that each policy runs once over all its envs: a learner over every
   // env, a hand-coded controller per scenario it was calibrated for.
   std::map<std::string, std::vector<const PendingObservation*>> by_learner;
@@ -209,20 +270,30 @@ void LearnerService::ActOn(std::vector<PendingObservation>& batch) {
   std::vector<PendingObservation> still_waiting;
   for (auto& pending : batch) {
     const msg::ObservationRow& obs = pending.row;
-    auto c = commands_.find(obs.env_id());
-    if (c == commands_.end() || c->second.episode_id() != obs.episode_id() ||
-        c->second.attempt() != obs.attempt() || c->second.owner() != obs.owner()) {
+    auto c = commands_.find({obs.env_id(), obs.owner()});
+    if (c == commands_.end() || c->second.command.episode_id() != obs.episode_id() ||
+        c->second.command.attempt() != obs.attempt()) {
       still_waiting.push_back(std::move(pending));
       continue;
     }
-    if (learners_.count(obs.behaviour()) != 0) {
-      by_learner[obs.behaviour()].push_back(&pending);
+    const msg::EpisodeCommand& command = c->second.command;
+    auto hosted = learners_.find(obs.behaviour());
+    if (hosted != learners_.end()) {
+      if (taken_in || (UsableFeatures(obs, hosted->second.learner->ObservationSize()) &&
+                       NextStepOf(c->second, pending))) {
+        by_learner[obs.behaviour()].push_back(&pending);
+      }
       continue;
     }
-    const std::string key = obs.behaviour() + "\n" + c->second.scenario() + "\n" +
-                            c->second.scenario_yaml();
+    const std::string key =
+        obs.behaviour() + "\n" + command.scenario() + "\n" + command.scenario_yaml();
     try {
-      policy_of[key] = &PolicyFor(obs.behaviour(), key, c->second);
+      learn::Policy& policy = PolicyFor(obs.behaviour(), key, command);
+      if (!taken_in &&
+          (!UsableFeatures(obs, policy.ObservationSize()) || !NextStepOf(c->second, pending))) {
+        continue;
+      }
+      policy_of[key] = &policy;
       by_policy[key].push_back(&pending);
     } catch (const std::exception& e) {
       core::Logger("learner")->error("episode {}: {}", obs.episode_id(), e.what());
@@ -233,6 +304,7 @@ void LearnerService::ActOn(std::vector<PendingObservation>& batch) {
   for (auto& [name, rows] : by_learner) ActLearner(learners_.at(name), rows, out);
   for (auto& [key, rows] : by_policy) ActPolicy(*policy_of.at(key), rows, out);
   actions_ += out.Send();
+  refused_routes_ += out.Refused();
   // Observations whose command has not arrived yet wait for it, a little while: a command comes
   // within milliseconds of its episode's first row, and rows that never meet theirs (another
   // run's, replayed from the topic's history to a restarted learner) must not pile up. Bounded
@@ -253,8 +325,39 @@ void LearnerService::OnCommand(msg::EpisodeCommand&& command) {
   if (command.actor() != topics::kLearnerActor || behaviours_.count(command.behaviour()) == 0) {
     return;
   }
+  if (command.scenario_yaml().size() > kMaxScenarioYamlBytes) {
+    ++refused_commands_;
+    return;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
-  commands_[command.env_id()] = std::move(command);
+  const EnvOfRun key{command.env_id(), command.owner()};
+  auto it = commands_.find(key);
+  const bool same_episode =
+      it != commands_.end() && it->second.command.episode_id() == command.episode_id();
+  if (command.stop()) {  // the attempt it names acts no more
+    if (same_episode && it->second.command.attempt() == command.attempt()) {
+      it->second.next_step = kMaxEpisodeSteps;
+    }
+    return;
+  }
+  if (!attempts_.Fresh(command.owner(), command.episode_id(), command.attempt())) {
+    ++refused_commands_;  // an attempt its run has started already, or an older one
+    return;
+  }
+  if (it == commands_.end()) {
+    while (commands_.size() >= kMaxTrackedEnvs) {
+      auto oldest = commands_.begin();
+      for (auto e = commands_.begin(); e != commands_.end(); ++e) {
+        if (e->second.last_used < oldest->second.last_used) oldest = e;
+      }
+      commands_.erase(oldest);
+    }
+    it = commands_.emplace(key, EnvEpisode{}).first;
+  }
+  it->second.command = std::move(command);
+  it->second.next_step = 0;
+  it->second.writer = 0;
+  it->second.last_used = ++tick_;
   if (!waiting_.empty()) {
     std::vector<PendingObservation> batch = std::move(waiting_);
     waiting_.clear();
@@ -262,11 +365,12 @@ void LearnerService::OnCommand(msg::EpisodeCommand&& command) {
   }
 }
 
-void LearnerService::OnObservations(std::vector<msg::ObservationBatch>&& batches) {
+void LearnerService::OnObservations(std::vector<msg::ObservationBatch>&& batches,
+                                    const std::vector<transport::WriterId>& writers) {
   std::vector<PendingObservation> mine;
   {
     std::vector<PendingObservation> rows;
-    for (const auto& b : batches) AppendRowsToAnswer(b, rows);
+    for (size_t i = 0; i < batches.size(); ++i) AppendRowsToAnswer(batches[i], rows, writers[i]);
     mine.reserve(rows.size());
     for (auto& r : rows) {
       if (behaviours_.count(r.row.behaviour()) != 0) mine.push_back(std::move(r));
@@ -288,7 +392,14 @@ Counters LearnerService::CountersNow() const {
                     {"batches", static_cast<double>(batches_.load())},
                     {"transitions_received", static_cast<double>(transitions_.load())},
                     {"experience_batches", static_cast<double>(experience_batches_.load())},
-                    {"duplicate_transitions", static_cast<double>(duplicate_transitions_.load())}};
+                    {"duplicate_transitions", static_cast<double>(duplicate_transitions_.load())},
+                    {"refused_commands", static_cast<double>(refused_commands_.load())},
+                    {"out_of_order_observations",
+                     static_cast<double>(out_of_order_observations_.load())},
+                    {"foreign_observations", static_cast<double>(foreign_observations_.load())},
+                    {"refused_observations", static_cast<double>(refused_observations_.load())},
+                    {"refused_transitions", static_cast<double>(refused_transitions_.load())},
+                    {"refused_routes", static_cast<double>(refused_routes_.load())}};
   // Each hosted learner's own counters, and only those of the learners hosted here.
   for (const auto& [name, hosted] : learners_) {
     for (auto& c : hosted.learner->Counters()) counters.push_back(std::move(c));

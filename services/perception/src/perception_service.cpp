@@ -4,6 +4,7 @@
 #include "pursuit/core/logging.hpp"
 #include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
+#include "pursuit/services/sample_limits.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -21,9 +22,11 @@ PerceptionService::PerceptionService(transport::Participant& participant,
                                      PerceptionOptions options)
     : id_(options.service_id.empty() ? MakeServiceId("perception") : options.service_id),
       options_(std::move(options)),
-      observations_(participant, topics::kObservationBatchPrefix),
+      observations_(participant, topics::kObservationBatchPrefix, kMaxActorRoutes),
       reader_(participant, topics::kSensorBatch, transport::Purpose::kBatch,
-              [this](std::vector<msg::SensorBatch>&& b) { OnBatches(std::move(b)); },
+              [this](std::vector<msg::SensorBatch>&& b, std::vector<transport::WriterId>&& w) {
+                OnBatches(std::move(b), w);
+              },
               SimulatorPartitions(options_.simulators)),
       status_(participant, ServiceIdentity{id_, "perception", 0}, [this] { return CountersNow(); }) {}
 
@@ -31,44 +34,51 @@ Counters PerceptionService::CountersNow() const {
   return {{"frames", static_cast<double>(frames_.load())},
           {"batches", static_cast<double>(batches_.load())},
           {"refused_frames", static_cast<double>(refused_.load())},
-          {"not_visible", static_cast<double>(not_visible_.load())}};
+          {"not_visible", static_cast<double>(not_visible_.load())},
+          {"out_of_order_frames", static_cast<double>(out_of_order_.load())},
+          {"foreign_frames", static_cast<double>(foreign_.load())},
+          {"refused_batches", static_cast<double>(refused_batches_.load())},
+          {"refused_routes", static_cast<double>(refused_routes_.load())}};
 }
 
 void PerceptionService::Refuse(const msg::SensorRow& row, const std::string& error,
                                msg::ObservationRow& out) {
-  ++refused_;
-  core::Logger("perception")
-      ->warn("refusing frame of env {} episode {} step {}: {}", row.env_id(), row.episode_id(),
+  if (LogThisRefusal(++refused_)) {
+    core::Logger("perception")
+        ->warn("refusing frame of env {} episode {} step {}: {}", row.env_id(), row.episode_id(),
              row.step(), error);
+  }
   out.has_features(false);
   out.features().clear();
   out.terminal(true);
   out.result(FailedStep(row.step(), kPerceptionRefused, "perception refused the frame: " + error));
 }
 
-bool PerceptionService::Extract(const msg::SensorRow& row, msg::ObservationRow& out,
-                                std::string& error) {
+bool PerceptionService::Extract(const msg::SensorRow& row, EnvState& env,
+                                msg::ObservationRow& out, std::string& error) {
   const auto image = FrameImage(row, error);
   if (!image) return false;
-  // Frames of a robot this process does not know (or of none) are refused.
+  // Frames of a robot this process does not know (or of none) are refused, and so is a row of
+  // another robot than the attempt's first.
   const robots::Robot* robot = robots::Robots().Find(row.robot());
   if (robot == nullptr) {
     error = "robot '" + row.robot() + "' is not known; accepted: " +
             core::JoinNames(robots::Robots().RobotNames());
     return false;
   }
-  auto it = envs_.find(row.env_id());
-  if (it == envs_.end() || it->second.robot != robot) {
-    EnvState state;
-    state.robot = robot;
-    state.extractor = robot->MakeFeatureExtractor(options_.features);
-    it = envs_.insert_or_assign(row.env_id(), std::move(state)).first;
+  if (env.robot != nullptr && env.robot != robot) {
+    error = "robot '" + row.robot() + "' in an episode of robot '" + env.robot->Name() + "'";
+    return false;
   }
-  EnvState& env = it->second;
-  if (env.episode_id != row.episode_id() || env.attempt != row.attempt() || row.step() == 0) {
-    env.episode_id = row.episode_id();
-    env.attempt = row.attempt();
-    env.extractor->Reset();
+  if (row.proprioception().size() > kMaxProprioception || !AllFinite(row.proprioception())) {
+    error = "proprioception must be at most " + std::to_string(kMaxProprioception) +
+            " finite values; got " + std::to_string(row.proprioception().size()) +
+            (AllFinite(row.proprioception()) ? "" : " with NaN/inf");
+    return false;
+  }
+  if (env.robot == nullptr) {
+    env.robot = robot;
+    env.extractor = robot->MakeFeatureExtractor(options_.features);
   }
   robots::Features features;
   if (!env.extractor->Process(*image, row.proprioception(), features, error)) return false;
@@ -86,7 +96,55 @@ bool PerceptionService::Extract(const msg::SensorRow& row, msg::ObservationRow& 
   return true;
 }
 
-msg::ObservationRow PerceptionService::Process(const msg::SensorRow& row) {
+void PerceptionService::Evict() {
+  // A real episode's attempt takes a frame every control step; a sender that floods new attempts
+  // leaves one frame in each. Those go first, then the least recently used.
+  auto victim = envs_.end();
+  for (auto e = envs_.begin(); e != envs_.end(); ++e) {
+    const bool newcomer = e->second.frames <= 1;
+    if (victim == envs_.end()) {
+      victim = e;
+      continue;
+    }
+    const bool victim_newcomer = victim->second.frames <= 1;
+    if (newcomer != victim_newcomer ? newcomer
+                                    : e->second.last_used < victim->second.last_used) {
+      victim = e;
+    }
+  }
+  if (victim != envs_.end()) envs_.erase(victim);
+}
+
+PerceptionService::EnvState* PerceptionService::InStepOrder(const msg::SensorRow& row,
+                                                            transport::WriterId writer) {
+  const AttemptKey key{row.owner(), row.env_id(), row.episode_id(), row.attempt()};
+  auto it = envs_.find(key);
+  if (it == envs_.end()) {
+    // A new attempt (or one that came in mid-episode, to a perception started since): its own
+    // extractor, made fresh for its first frame.
+    if (envs_.size() >= kMaxExtractors) Evict();
+    EnvState state;
+    state.next_step = row.step();
+    state.writer = writer;
+    it = envs_.emplace(key, std::move(state)).first;
+  }
+  EnvState& env = it->second;
+  if (writer != env.writer) {  // the attempt's frames come from its simulator's writer only
+    ++foreign_;
+    return nullptr;
+  }
+  if (row.step() != env.next_step) {
+    ++out_of_order_;
+    return nullptr;
+  }
+  env.next_step = row.step() + 1;
+  env.last_used = ++tick_;
+  ++env.frames;
+  return &env;
+}
+
+std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorRow& row,
+                                                              transport::WriterId writer) {
   msg::ObservationRow out;
   out.env_id(row.env_id());
   out.episode_id(row.episode_id());
@@ -97,33 +155,45 @@ msg::ObservationRow PerceptionService::Process(const msg::SensorRow& row) {
   out.terminal(row.terminal());
   out.result(row.result());
   if (!row.has_frame()) return out;  // an episode that ended in an error: passed on as it is
+  EnvState* env = InStepOrder(row, writer);
+  if (env == nullptr) return std::nullopt;
   std::string error;
   try {
-    if (!Extract(row, out, error)) Refuse(row, error, out);
+    if (!Extract(row, *env, out, error)) Refuse(row, error, out);
   } catch (const std::exception& e) {
     Refuse(row, e.what(), out);
   }
   return out;
 }
 
-void PerceptionService::OnBatches(std::vector<msg::SensorBatch>&& batches) {
+void PerceptionService::OnBatches(std::vector<msg::SensorBatch>&& batches,
+                                  const std::vector<transport::WriterId>& writers) {
   std::lock_guard<std::mutex> lock(mutex_);
   // One answer per simulator and actor for everything taken at once: batches of one simulator
   // that arrived together go back as one, which keeps its slots in lock-step.
   std::map<std::pair<std::string, std::string>, msg::ObservationBatch> out;
-  for (const auto& batch : batches) {
+  for (size_t i = 0; i < batches.size(); ++i) {
+    const msg::SensorBatch& batch = batches[i];
     ++batches_;
+    if (batch.rows().size() > kMaxRowsPerBatch) {
+      ++refused_batches_;
+      continue;
+    }
     for (const auto& row : batch.rows()) {
+      auto processed = Process(row, writers[i]);
+      if (!processed) continue;
       msg::ObservationBatch& answer = out[{batch.simulator_id(), row.actor()}];
       if (answer.rows().empty()) {
         answer.simulator_id(batch.simulator_id());
         answer.actor(row.actor());
       }
       answer.frame_publish_ns(batch.publish_ns());
-      answer.rows().push_back(Process(row));
+      answer.rows().push_back(std::move(*processed));
     }
   }
-  for (const auto& [route, answer] : out) observations_.Write(route.second, answer);
+  for (const auto& [route, answer] : out) {
+    if (!observations_.Write(route.second, answer)) ++refused_routes_;
+  }
 }
 
 void PerceptionService::Run() {

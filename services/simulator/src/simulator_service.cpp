@@ -6,8 +6,9 @@
 
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/logging.hpp"
-#include "pursuit/services/convert.hpp"
 #include "pursuit/robots/registry.hpp"
+#include "pursuit/services/convert.hpp"
+#include "pursuit/services/sample_limits.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -24,7 +25,9 @@ SimulatorService::SimulatorService(transport::Participant& participant, Simulato
       commands_(participant, topics::kEpisodeCommand, Purpose::kControl,
                 [this](std::vector<msg::EpisodeCommand>&& c) { OnCommands(std::move(c)); }),
       actions_(participant, topics::ActionTopic(id_), Purpose::kRouted,
-               [this](std::vector<msg::ActionBatch>&& b) { OnActions(std::move(b)); }),
+               [this](std::vector<msg::ActionBatch>&& b, std::vector<transport::WriterId>&& w) {
+                 OnActions(std::move(b), w);
+               }),
       status_(participant, ServiceIdentity{id_, "simulator", static_cast<uint32_t>(options.slots)},
               [this] { return CountersNow(); }) {
   pending_.simulator_id(id_);
@@ -36,7 +39,10 @@ Counters SimulatorService::CountersNow() const {
           {"batches", static_cast<double>(batches_.load())},
           {"rejected_actions", static_cast<double>(rejected_actions_.load())},
           {"stale_actions", static_cast<double>(stale_actions_.load())},
+          {"foreign_actions", static_cast<double>(foreign_actions_.load())},
           {"failed_commands", static_cast<double>(failed_commands_.load())},
+          {"refused_commands", static_cast<double>(refused_commands_.load())},
+          {"refused_action_batches", static_cast<double>(refused_action_batches_.load())},
           {"latency_p50_us", latency_.Percentile(0.5)},
           {"latency_p99_us", latency_.Percentile(0.99)}};
 }
@@ -79,16 +85,30 @@ void SimulatorService::OnCommands(std::vector<msg::EpisodeCommand>&& commands) {
 void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
   auto log = core::Logger("simulator");
   if (command.slot() >= slots_.size()) {
-    ++failed_commands_;
-    log->error("episode command for slot {} but this simulator has {} slots", command.slot(),
-               slots_.size());
+    if (LogThisRefusal(++failed_commands_)) {
+      log->error("episode command for slot {} but this simulator has {} slots", command.slot(),
+                 slots_.size());
+    }
     return;
   }
   Slot& slot = slots_[command.slot()];
-  if (command.stop()) {  // only the attempt it names: the slot may run another one by now
-    if (slot.episode_id == command.episode_id() && slot.attempt == command.attempt()) {
+  if (command.stop()) {  // only the attempt it names, of its own run: the slot may run another
+    if (slot.episode_id == command.episode_id() && slot.attempt == command.attempt() &&
+        slot.owner == command.owner()) {
       slot.active = false;
       slot.awaiting_action = false;
+    }
+    return;
+  }
+  std::string why;
+  if (command.scenario_yaml().size() > kMaxScenarioYamlBytes) {
+    why = "its scenario overrides are " + std::to_string(command.scenario_yaml().size()) +
+          " bytes; at most " + std::to_string(kMaxScenarioYamlBytes) + " are accepted";
+  }
+  if (!why.empty() || !MayStart(slot, command, why)) {
+    if (LogThisRefusal(++refused_commands_)) {
+      log->warn("refusing episode {} attempt {} of {} in slot {}: {}", command.episode_id(),
+                command.attempt(), command.owner(), command.slot(), why);
     }
     return;
   }
@@ -104,11 +124,12 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
       slot.env_key = key;
       slot.robot = robot.Name();
     } catch (const std::exception& e) {
-      ++failed_commands_;
       slot.active = false;
       slot.awaiting_action = false;
       slot.env.reset();
-      log->error("episode {}: cannot build scenario: {}", command.episode_id(), e.what());
+      if (LogThisRefusal(++failed_commands_)) {
+        log->error("episode {}: cannot build scenario: {}", command.episode_id(), e.what());
+      }
       // The episode ends at once with an error status so its owner does not wait.
       Slot failed;
       failed.env_id = command.env_id();
@@ -122,6 +143,8 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
     }
   }
   slot.active = true;
+  slot.actor_writer = 0;
+  slot.last_activity_s = core::MonotonicSeconds();
   slot.env_id = command.env_id();
   slot.episode_id = command.episode_id();
   slot.attempt = command.attempt();
@@ -141,16 +164,42 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
   QueueRow(slot, false, msg::StepResult{});
 }
 
-void SimulatorService::OnActions(std::vector<msg::ActionBatch>&& batches) {
+bool SimulatorService::MayStart(const Slot& slot, const msg::EpisodeCommand& command,
+                                std::string& why) {
+  if (slot.active && command.owner() != slot.owner) {
+    // Another run's: only once the slot's own run has left it (its episode silent for a while).
+    const double silent = core::MonotonicSeconds() - slot.last_activity_s;
+    if (silent < kBusySlotGraceS) {
+      why = "the slot is running episode " + std::to_string(slot.episode_id) + " of " + slot.owner;
+      return false;
+    }
+  }
+  // A run sends each attempt once, in order: an attempt started before, or an older one, comes
+  // from nobody's run.
+  if (!attempts_.Fresh(command.owner(), command.episode_id(), command.attempt())) {
+    why = "attempt " + std::to_string(command.attempt()) + " of that episode is stale";
+    return false;
+  }
+  return true;
+}
+
+void SimulatorService::OnActions(std::vector<msg::ActionBatch>&& batches,
+                                 const std::vector<transport::WriterId>& writers) {
   std::lock_guard<std::mutex> lock(mutex_);
-  for (const auto& batch : batches) {
+  for (size_t i = 0; i < batches.size(); ++i) {
+    const msg::ActionBatch& batch = batches[i];
+    // A step has at most one action per slot.
+    if (batch.rows().size() > slots_.size()) {
+      ++refused_action_batches_;
+      continue;
+    }
     // Latency is taken on arrival, before any queueing inside this service.
     if (batch.frame_publish_ns() > 0) {
       latency_.Add(static_cast<double>(core::MonotonicNanos() - batch.frame_publish_ns()) / 1e3);
     }
     for (const auto& row : batch.rows()) {
       try {
-        OnAction(row);
+        OnAction(row, writers[i]);
       } catch (const std::exception& e) {  // never across the DDS callback
         core::Logger("simulator")->error("action for env {}: {}", row.env_id(), e.what());
       }
@@ -159,7 +208,7 @@ void SimulatorService::OnActions(std::vector<msg::ActionBatch>&& batches) {
   Publish();
 }
 
-void SimulatorService::OnAction(const msg::ActionRow& action) {
+void SimulatorService::OnAction(const msg::ActionRow& action, transport::WriterId writer) {
   Slot* slot = nullptr;
   for (auto& s : slots_) {
     if (s.active && s.env_id == action.env_id()) slot = &s;
@@ -170,7 +219,14 @@ void SimulatorService::OnAction(const msg::ActionRow& action) {
     ++stale_actions_;  // an old attempt's, a repeated one, or one for a slot reset since
     return;
   }
+  // An attempt's actions come from one writer, its actor's: the one that sent its first.
+  if (slot->actor_writer != 0 && slot->actor_writer != writer) {
+    ++foreign_actions_;
+    return;
+  }
+  slot->actor_writer = writer;
   slot->awaiting_action = false;
+  slot->last_activity_s = core::MonotonicSeconds();
   const auto& values = action.values();
   bool finite = true;
   for (float v : values) finite = finite && std::isfinite(v);

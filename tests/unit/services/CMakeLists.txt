@@ -2,3 +2,7 @@
 pursuit_add_gtest(pursuit_learner_host_tests LABEL unit TIMEOUT 120
   SOURCES fake_learner_host_test.cpp
   LIBS pursuit::services)
+
+pursuit_add_gtest(pursuit_sample_checks_tests LABEL unit
+  SOURCES sample_checks_test.cpp
+  LIBS pursuit::services)

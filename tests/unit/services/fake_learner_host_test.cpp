@@ -87,9 +87,12 @@ class FakeLearner final : public learn::HostedLearner {
   std::atomic<uint64_t> received_{0};
 };
 
+constexpr const char* kSimulator = "sim-fake-learner-test";
+
 msg::EpisodeCommand Command(uint32_t env) {
   msg::EpisodeCommand c;
   c.env_id(env);
+  c.simulator_id(kSimulator);  // the learner acts only on rows from the episode's simulator
   c.episode_id(100 + env);
   c.attempt(0);
   c.scenario("toy/none");  // only hand-coded controllers look at the scenario
@@ -97,8 +100,6 @@ msg::EpisodeCommand Command(uint32_t env) {
   c.actor(std::string(topics::kLearnerActor));
   return c;
 }
-
-constexpr const char* kSimulator = "sim-fake-learner-test";
 
 msg::ObservationRow Observation(uint32_t env, uint32_t step, float feature) {
   msg::ObservationRow o;

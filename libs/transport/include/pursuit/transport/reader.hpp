@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,17 @@
 
 namespace pursuit::transport {
 
+// Who wrote a sample: a hash of its DataWriter's GUID (participant prefix and entity id), the
+// same for every sample of one writer. 0 is never a writer.
+using WriterId = uint64_t;
+
+inline WriterId WriterOf(const eprosima::fastdds::dds::SampleInfo& info) {
+  WriterId h = 1469598103934665603ULL;  // FNV-1a over the 16 bytes of the handle
+  const auto& handle = info.publication_handle.value;
+  for (size_t i = 0; i < 16; ++i) h = (h ^ static_cast<uint8_t>(handle[i])) * 1099511628211ULL;
+  return h == 0 ? 1 : h;
+}
+
 template <typename PubSubT>
 class Reader {
  public:
@@ -26,6 +38,10 @@ class Reader {
   using BatchCallback = std::function<void(std::vector<Sample>&&)>;
   // Called with the number of writers still alive when a matched writer loses liveliness.
   using LivelinessCallback = std::function<void(int alive_writers)>;
+  // As BatchCallback, with the writer of each sample (writers[i] wrote batch[i]): a receiver can
+  // hold the samples of one episode to the writer that sent its first (hostile peers).
+  using SourcedBatchCallback =
+      std::function<void(std::vector<Sample>&& batch, std::vector<WriterId>&& writers)>;
 
   Reader(Participant& participant, const std::string& topic, Purpose purpose, Callback callback,
          LivelinessCallback on_liveliness = nullptr)
@@ -38,6 +54,12 @@ class Reader {
   Reader(Participant& participant, const std::string& topic, Purpose purpose,
          BatchCallback callback, const std::vector<std::string>& partitions = {})
       : participant_(participant), listener_(nullptr, std::move(callback), nullptr) {
+    Create(topic, purpose, partitions);
+  }
+  Reader(Participant& participant, const std::string& topic, Purpose purpose,
+         SourcedBatchCallback callback, const std::vector<std::string>& partitions = {})
+      : participant_(participant), listener_(nullptr, nullptr, nullptr) {
+    listener_.sourced_callback = std::move(callback);
     Create(topic, purpose, partitions);
   }
   ~Reader() {
@@ -66,9 +88,13 @@ class Reader {
       eprosima::fastdds::dds::SampleInfo info;
       Sample sample;
       std::vector<Sample> batch;
+      std::vector<WriterId> writers;
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (info.valid_data) {
-          if (batch_callback) {
+          if (sourced_callback) {
+            batch.push_back(std::move(sample));
+            writers.push_back(WriterOf(info));
+          } else if (batch_callback) {
             batch.push_back(std::move(sample));
           } else {
             callback(std::move(sample));
@@ -76,7 +102,12 @@ class Reader {
         }
         sample = Sample();
       }
-      if (batch_callback && !batch.empty()) batch_callback(std::move(batch));
+      if (batch.empty()) return;
+      if (sourced_callback) {
+        sourced_callback(std::move(batch), std::move(writers));
+      } else if (batch_callback) {
+        batch_callback(std::move(batch));
+      }
     }
     void on_subscription_matched(eprosima::fastdds::dds::DataReader* /*reader*/,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& info)
@@ -91,6 +122,7 @@ class Reader {
 
     Callback callback;
     BatchCallback batch_callback;
+    SourcedBatchCallback sourced_callback;
     LivelinessCallback on_liveliness;
     std::atomic<int> matched{0};
   };

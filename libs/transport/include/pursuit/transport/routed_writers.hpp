@@ -9,12 +9,18 @@
 // writer is made on this object's own thread, and samples for it wait there until it exists. The
 // topic's QoS is kRouted, transient-local, so the first samples also wait in the writer for the
 // receiver's reader to match instead of being lost.
+//
+// Routes are capped (`max_routes`): each is a topic and a writer, and a route name can come
+// from a sample anyone on the domain wrote, so a sender cannot make this object grow without end.
 
 #include <condition_variable>
 #include <deque>
 #include <map>
+#include <cstddef>
+#include <limits>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
@@ -28,8 +34,12 @@ class RoutedWriters {
  public:
   using Sample = typename PubSubT::type;
 
-  RoutedWriters(Participant& participant, std::string prefix)
-      : participant_(participant), prefix_(std::move(prefix)), maker_([this] { MakeWriters(); }) {}
+  RoutedWriters(Participant& participant, std::string prefix,
+                size_t max_routes = std::numeric_limits<size_t>::max())
+      : participant_(participant),
+        prefix_(std::move(prefix)),
+        max_routes_(max_routes),
+        maker_([this] { MakeWriters(); }) {}
   ~RoutedWriters() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -41,19 +51,25 @@ class RoutedWriters {
   RoutedWriters(const RoutedWriters&) = delete;
   RoutedWriters& operator=(const RoutedWriters&) = delete;
 
-  void Write(const std::string& route, const Sample& sample) {
+  // False, and nothing written, for a new route beyond max_routes.
+  bool Write(const std::string& route, const Sample& sample) {
     Writer<PubSubT>* writer = nullptr;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = writers_.find(route);
       if (it == writers_.end()) {
+        if (routes_.count(route) == 0) {
+          if (routes_.size() >= max_routes_) return false;
+          routes_.insert(route);
+        }
         waiting_.emplace_back(route, sample);  // in order, behind any others of this route
         wake_.notify_one();
-        return;
+        return true;
       }
       writer = it->second.get();
     }
     writer->Write(sample);  // writers are never removed while this object lives
+    return true;
   }
 
  private:
@@ -83,7 +99,9 @@ class RoutedWriters {
 
   Participant& participant_;
   std::string prefix_;
+  size_t max_routes_;
   std::mutex mutex_;
+  std::set<std::string> routes_;  // with a writer or waiting for one
   std::condition_variable wake_;
   bool stopping_ = false;
   std::map<std::string, std::unique_ptr<Writer<PubSubT>>> writers_;

@@ -10,12 +10,20 @@
 //   number; rows of the old attempt are dropped. The reader of the actor's topic lives as long as
 //   the runner: a reader created per run joins a busy topic late (DESIGN.md §4), and between runs
 //   the topic carries nothing but this actor's rows, which are dropped.
+//
+// Anybody can write to the actor's topic (sample_limits.hpp): a row is taken only when it is
+// the next step of an attempt this run has open, from the writer of the attempt's first row,
+// with finite values and the sizes of the attempt's scenario; the others are counted (stale, duplicate, refused) and dropped before
+// the actor or the assembler sees them. At most kMaxQueuedBatches wait for the run's loop.
 
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
+#include <utility>
 #include <deque>
 #include <vector>
 
@@ -24,6 +32,7 @@
 #include "pursuit/core/blocking_queue.hpp"
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/services/status_board.hpp"
+#include "pursuit/transport/reader.hpp"
 
 namespace pursuit::services {
 
@@ -44,6 +53,7 @@ struct RunnerCounters {
   uint64_t stale = 0;
   unsigned max_policy_version = 0;  // highest policy_version in this run's actions
   uint64_t version_regressions = 0;  // actions with a version below one seen before
+  uint64_t refused = 0;   // rows out of step order, with NaN/inf or with features of other sizes
 };
 
 // Optional extras of a run: streaming transitions (on-policy learners) and an early end.
@@ -73,6 +83,10 @@ class EpisodeRunner {
            const std::atomic<bool>& stop, const RunHooks& hooks = {});
 
   const RunnerCounters& Counters() const { return counters_; }
+  // For status heartbeats, from any thread: rows refused (see RunnerCounters::refused) and
+  // batches dropped because the run's queue was full, since this runner was made.
+  uint64_t RefusedRows() const { return refused_rows_; }
+  uint64_t DroppedBatches() const { return dropped_batches_; }
 
  private:
   // Waits (up to 3 s) until every simulator and learner on the domain reads the commands.
@@ -83,6 +97,17 @@ class EpisodeRunner {
   // streamed transitions and finished episodes to the caller.
   struct RunState;
   void Schedule(RunState& state, double now);
+  // An observation batch with who wrote it.
+  struct Sourced {
+    msg::ObservationBatch batch;
+    transport::WriterId writer = 0;
+  };
+  void OnBatch(msg::ObservationBatch&& batch, transport::WriterId writer);
+  // Keeps the rows of `batch` that this run takes (see the top of this file).
+  void Admit(RunState& state, Sourced& batch);
+  bool Admissible(RunState& state, const msg::ObservationRow& row, transport::WriterId writer);
+  // The observation and action sizes of the spec's scenario (-1, -1 where it cannot be built).
+  std::pair<int, int> SizesOf(const coord::EpisodeSpec& spec);
   void Apply(RunState& state, const msg::ObservationRow& row, double t);
   void HandOver(RunState& state, const OnEpisode& on_episode, const RunHooks& hooks);
   void Dispatch(const coord::Assignment& a, bool stop = false);
@@ -95,9 +120,16 @@ class EpisodeRunner {
   RunnerCounters counters_;
   std::string owner_;  // the current run's
   uint64_t foreign_rows_ = 0;
+  std::map<std::string, std::pair<int, int>> scenario_sizes_;  // by scenario and overrides
+  uint64_t stale_rows_ = 0;
+  uint64_t repeated_rows_ = 0;
+  std::atomic<uint64_t> refused_rows_{0};
+  std::atomic<uint64_t> dropped_batches_{0};
+  std::mutex owner_mutex_;
+  std::string queued_owner_;  // owner_, for the DDS callback
   std::set<std::string> known_simulators_;
   std::vector<coord::EpisodeKey> lost_attempts_;
-  core::BlockingQueue<msg::ObservationBatch> events_;
+  core::BlockingQueue<Sourced> events_;
   std::atomic<bool> running_{false};
   transport::Writer<msg::EpisodeCommandPubSubType> commands_;
   transport::Reader<msg::ObservationBatchPubSubType> observations_;

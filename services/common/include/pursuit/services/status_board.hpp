@@ -73,13 +73,19 @@ class PeerDirectory {
   std::vector<msg::ServiceStatus> Live(const std::string& kind = "") const;
   // Every peer heard from recently, including refused ones (for `pursuit status`).
   std::vector<PeerInfo> All() const;
-  // Peers whose schema hash differs from ours.
+  // Peers whose schema hash differs from ours, and announcements not listed for lack of room.
   size_t Refused() const;
+
+  // At most this many peers are listed; one silent for kForgetPeerS makes room for a new one.
+  static constexpr size_t kMaxPeers = 1024;
+  static constexpr double kForgetPeerS = 10.0 * kPeerSilenceS;
 
  private:
   void OnStatus(msg::ServiceStatus&& status);
   mutable std::mutex mutex_;
   std::map<std::string, PeerInfo> peers_;
+  uint64_t unlisted_ = 0;
+  uint64_t mismatches_ = 0;  // peers refused for their schema, for the log
   std::string our_hash_;
   transport::Reader<msg::ServiceStatusPubSubType> reader_;
 };

@@ -65,6 +65,8 @@ class EvaluatorService final : public Service {
   std::atomic<uint64_t> requests_{0};
   std::atomic<uint64_t> episodes_{0};
   std::atomic<uint64_t> actions_{0};
+  std::atomic<uint64_t> refused_observations_{0};
+  std::atomic<uint64_t> refused_routes_{0};
   transport::RoutedWriters<msg::ActionBatchPubSubType> actions_out_;
   StatusPublisher status_;
   std::unique_ptr<transport::Replier<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>>

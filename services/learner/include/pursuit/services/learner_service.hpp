@@ -9,6 +9,12 @@
 // with it; each learner's background work runs on a thread of its own. Checkpoints are written
 // and restored on request (topic pursuit/learner/checkpoint), described by
 // learn::DescribeCheckpoint.
+//
+// What peers send is checked (sample_limits.hpp): a row is acted on only when it is the next
+// step of the episode attempt its run's command started in its env, comes from that episode's
+// simulator through the writer of the episode's first row and carries finite features of the
+// policy's size; a transition is handed to a learner only with finite values of that learner's
+// sizes. The rest is counted and dropped.
 
 #include <atomic>
 #include <map>
@@ -27,6 +33,7 @@
 #include "pursuit/msg/experiencePubSubTypes.h"
 #include "pursuit/msg/learnerPubSubTypes.h"
 #include "pursuit/services/action_batches.hpp"
+#include "pursuit/services/attempt_history.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/service.hpp"
 #include "pursuit/services/status_board.hpp"
@@ -62,10 +69,12 @@ class LearnerService final : public Service {
   };
 
   void OnCommand(msg::EpisodeCommand&& command);
-  void OnObservations(std::vector<msg::ObservationBatch>&& batches);
+  void OnObservations(std::vector<msg::ObservationBatch>&& batches,
+                      const std::vector<transport::WriterId>& writers);
   void OnExperience(msg::Experience&& experience);
-  // Called with mutex_ held.
-  void ActOn(std::vector<PendingObservation>& rows);
+  // Called with mutex_ held. Rows `taken_in` were checked and counted in an earlier pass (held
+  // rows of an on-policy learner, released).
+  void ActOn(std::vector<PendingObservation>& rows, bool taken_in = false);
   void ActLearner(Hosted& hosted, const std::vector<const PendingObservation*>& rows,
                   ActionBatches& out);
   void ActPolicy(learn::Policy& policy, const std::vector<const PendingObservation*>& rows,
@@ -88,8 +97,26 @@ class LearnerService final : public Service {
   std::string id_;
   std::set<std::string> behaviours_;
   std::map<std::string, Hosted> learners_;  // by behaviour name; fixed after construction
-  // env id -> the command of the episode running there (behaviour and scenario)
-  std::map<uint32_t, msg::EpisodeCommand> commands_;
+  // The command of the episode a run (its owner id) runs in an env, and the step it acts next.
+  // Keyed by run too, so that nobody else's commands replace a run's; at most kMaxTrackedEnvs,
+  // the least recently used goes first.
+  struct EnvEpisode {
+    msg::EpisodeCommand command;
+    uint32_t next_step = 0;
+    uint64_t last_used = 0;
+    transport::WriterId writer = 0;  // of its first row acted on (0: none yet)
+  };
+  using EnvOfRun = std::pair<uint32_t, std::string>;  // env id, owner
+  std::map<EnvOfRun, EnvEpisode> commands_;
+  AttemptHistory attempts_;  // what commands started, to refuse stale attempts
+  uint64_t tick_ = 0;
+  // Whether `obs` (of `simulator_id`) is the next step of `episode`; counts it when not.
+  bool NextStepOf(EnvEpisode& episode, const PendingObservation& obs);
+  // Whether the row's features fit the policy (size and finite values); counts it when not.
+  bool UsableFeatures(const msg::ObservationRow& row, int size);
+  // Whether a learner of these sizes can take the transition (observation_size < 0: of any
+  // sizes, if its values are finite and its step in range).
+  static bool Fits(const msg::Transition& t, int observation_size, size_t action_size);
   std::map<std::string, std::unique_ptr<learn::Policy>> policies_;  // by behaviour + scenario
   std::vector<PendingObservation> waiting_;  // observations that arrived before their command
   // (episode, attempt, step) of the transitions received: a second copy is counted, not used.
@@ -101,6 +128,12 @@ class LearnerService final : public Service {
   std::atomic<uint64_t> transitions_{0};
   std::atomic<uint64_t> experience_batches_{0};
   std::atomic<uint64_t> duplicate_transitions_{0};
+  std::atomic<uint64_t> refused_commands_{0};
+  std::atomic<uint64_t> out_of_order_observations_{0};
+  std::atomic<uint64_t> foreign_observations_{0};
+  std::atomic<uint64_t> refused_observations_{0};
+  std::atomic<uint64_t> refused_transitions_{0};
+  std::atomic<uint64_t> refused_routes_{0};
   // Where its checkpoints were trained (experiment and scenario), for their descriptions.
   learn::CheckpointDescription origin_;
   transport::RoutedWriters<msg::ActionBatchPubSubType> actions_out_;

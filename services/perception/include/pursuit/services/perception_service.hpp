@@ -2,6 +2,10 @@
 // Perception service: SensorBatch -> ObservationBatch, row by row, by each row's robot
 // (robots::Robots()): one feature extractor of that robot per env, reset when a new episode
 // attempt starts (the head's tracks a template across frames; the snake's reads one image row).
+// An extractor belongs to one episode attempt of one run, and takes its rows in step order only:
+// a row that repeats or skips a step, or comes from another writer than the attempt's first, is
+// dropped and counted, so that nobody else's rows on the topic (sample_limits.hpp) can move the
+// extractor's state between two real frames. At most kMaxExtractors are kept.
 // The rows of the batches taken at once are answered with one ObservationBatch per simulator and
 // actor, on that actor's topic. Each row keeps the step result it came with (its owner reads this
 // stream only). Malformed or oversize frames, and frames a robot's extractor cannot use, are
@@ -12,8 +16,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <vector>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/robots/robot.hpp"
@@ -40,30 +45,53 @@ class PerceptionService final : public Service {
   PerceptionService(transport::Participant& participant, PerceptionOptions options);
   void Run() override;
 
-  // Pure processing of one row: the observation row for it (a refused frame's ends the episode).
-  msg::ObservationRow Process(const msg::SensorRow& row);
+  // Processing of one row: the observation row for it (a refused frame's ends the episode), or
+  // none for a row out of its attempt's step order.
+  std::optional<msg::ObservationRow> Process(const msg::SensorRow& row, transport::WriterId writer);
 
  private:
-  struct EnvState {
-    uint64_t episode_id = ~0ULL;
+  // One episode attempt of one run in one env.
+  struct AttemptKey {
+    std::string owner;
+    uint32_t env_id = 0;
+    uint64_t episode_id = 0;
     uint32_t attempt = 0;
-    const robots::Robot* robot = nullptr;
-    std::unique_ptr<robots::FeatureExtractor> extractor;
+    auto operator<=>(const AttemptKey&) const = default;
   };
+  struct EnvState {
+    const robots::Robot* robot = nullptr;  // of its first frame; with it, its extractor
+    std::unique_ptr<robots::FeatureExtractor> extractor;
+    uint32_t next_step = 0;
+    uint64_t last_used = 0;  // tick of its last row, for eviction
+    uint64_t frames = 0;     // rows taken in step order
+    transport::WriterId writer = 0;  // its simulator's, which sent its first row
+  };
+  // The row's attempt's state (made for a new attempt) when the row is the attempt's next step;
+  // nullptr, counted, for a row out of step order.
+  EnvState* InStepOrder(const msg::SensorRow& row, transport::WriterId writer);
+  // Makes room for one more attempt's state (see kMaxExtractors).
+  void Evict();
   Counters CountersNow() const;
   // Extracts the row's features into `out`; false (and `error`) when the frame is refused.
-  bool Extract(const msg::SensorRow& row, msg::ObservationRow& out, std::string& error);
+  bool Extract(const msg::SensorRow& row, EnvState& env, msg::ObservationRow& out,
+               std::string& error);
   void Refuse(const msg::SensorRow& row, const std::string& error, msg::ObservationRow& out);
-  void OnBatches(std::vector<msg::SensorBatch>&& batches);
+  void OnBatches(std::vector<msg::SensorBatch>&& batches,
+                 const std::vector<transport::WriterId>& writers);
 
   std::string id_;
   PerceptionOptions options_;
-  std::map<uint32_t, EnvState> envs_;
+  std::map<AttemptKey, EnvState> envs_;
+  uint64_t tick_ = 0;
   std::mutex mutex_;  // callbacks of different transports may overlap
   std::atomic<uint64_t> frames_{0};
   std::atomic<uint64_t> batches_{0};
   std::atomic<uint64_t> refused_{0};
   std::atomic<uint64_t> not_visible_{0};
+  std::atomic<uint64_t> out_of_order_{0};
+  std::atomic<uint64_t> foreign_{0};
+  std::atomic<uint64_t> refused_batches_{0};
+  std::atomic<uint64_t> refused_routes_{0};
   transport::RoutedWriters<msg::ObservationBatchPubSubType> observations_;
   transport::Reader<msg::SensorBatchPubSubType> reader_;
   StatusPublisher status_;

@@ -5,6 +5,10 @@
 // control step. Every row that follows a step carries that step's reward and executed action; the
 // last row of an episode is marked terminal. Invalid actions (wrong size, NaN, infinite) are
 // rejected and counted, and end their episode with an error status; the service keeps running.
+// Samples from other peers are checked too (sample_limits.hpp): an action for no step a slot
+// awaits, an action batch with more rows than slots, and a command for a slot another run is
+// using (or for an attempt the slot has run) are refused and counted, and so is an action of
+// another writer than the one that sent its attempt's first action.
 //
 // Lock-step is kept on purpose: a slot reset while others wait for their actions joins the batch
 // that those actions produce (after at most kResetHoldS), so the number of samples per step does
@@ -17,6 +21,7 @@
 #include <vector>
 
 #include "pursuit/msg/controlPubSubTypes.h"
+#include "pursuit/services/attempt_history.hpp"
 #include "pursuit/services/latency_recorder.hpp"
 #include "pursuit/services/service.hpp"
 #include "pursuit/services/status_board.hpp"
@@ -52,12 +57,17 @@ class SimulatorService final : public Service {
     std::string robot;  // "head" or "snake", sent with every frame
     bool record_image = false;
     bool awaiting_action = false;  // its last row was published and asked for an action
+    double last_activity_s = 0.0;  // when it last started an episode or took an action
+    transport::WriterId actor_writer = 0;  // who sent the attempt's first action (0: none yet)
   };
 
   void OnCommands(std::vector<msg::EpisodeCommand>&& commands);
   void OnCommand(const msg::EpisodeCommand& command);
-  void OnActions(std::vector<msg::ActionBatch>&& batches);
-  void OnAction(const msg::ActionRow& action);
+  // Whether `command` may start its episode in `slot` (false: `why`).
+  bool MayStart(const Slot& slot, const msg::EpisodeCommand& command, std::string& why);
+  void OnActions(std::vector<msg::ActionBatch>&& batches,
+                 const std::vector<transport::WriterId>& writers);
+  void OnAction(const msg::ActionRow& action, transport::WriterId writer);
   // Queues the slot's current reading (and the result of the step that led to it) for the next
   // batch; a row without a reading for an episode that ended in an error.
   void QueueRow(Slot& slot, bool terminal, msg::StepResult result);
@@ -70,6 +80,7 @@ class SimulatorService final : public Service {
   std::string id_;
   SimulatorOptions options_;
   std::vector<Slot> slots_;
+  AttemptHistory attempts_;  // what commands started, to refuse stale attempts
   std::mutex mutex_;  // slots_ and pending_ are touched by the callbacks and Run()
   msg::SensorBatch pending_;
   double pending_since_s_ = 0.0;  // when the oldest queued row was queued
@@ -78,7 +89,10 @@ class SimulatorService final : public Service {
   std::atomic<uint64_t> episodes_{0};
   std::atomic<uint64_t> rejected_actions_{0};
   std::atomic<uint64_t> stale_actions_{0};
+  std::atomic<uint64_t> foreign_actions_{0};
   std::atomic<uint64_t> failed_commands_{0};
+  std::atomic<uint64_t> refused_commands_{0};
+  std::atomic<uint64_t> refused_action_batches_{0};
   std::atomic<uint64_t> batches_{0};
   transport::Writer<msg::SensorBatchPubSubType> sensors_;
   transport::Reader<msg::EpisodeCommandPubSubType> commands_;
