@@ -32,8 +32,34 @@ const std::vector<std::string> kRunSettings{
     "--set", "train.sync_replay=true",   "--set", "eval.every=0",
     "--set", "eval.scenarios=[]",        "--set", "services.lease_s=3"};
 
+// Resident memory of a process, MiB (/proc/<pid>/status VmRSS).
+double ResidentMiB(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  }
+  return -1.0;
+}
+
 struct Services {
   std::vector<ChildProcess> processes;
+  std::map<pid_t, double> rss_before;  // MiB, at NoteMemory()
+
+  void NoteMemory() {
+    for (auto& p : processes) rss_before[p.Pid()] = ResidentMiB(p.Pid());
+  }
+  // Every service is still up, and grew by less than 400 MiB since NoteMemory() (it is printed).
+  void ExpectRunningWithinBoundedMemory(const std::string& since) {
+    for (auto& p : processes) {
+      EXPECT_TRUE(p.Running());
+      const double after = ResidentMiB(p.Pid());
+      std::printf("pid %d: %.0f MiB before %s, %.0f MiB after\n", p.Pid(), rss_before[p.Pid()],
+                  since.c_str(), after);
+      EXPECT_LT(after, rss_before[p.Pid()] + 400.0);
+    }
+  }
+
   Services(const std::string& domain, const std::string& logs) {
     std::filesystem::create_directories(logs);
     processes.emplace_back(
@@ -54,16 +80,6 @@ struct Services {
     services::StopAll(all);
   }
 };
-
-// Resident memory of a process, MiB (/proc/<pid>/status VmRSS).
-double ResidentMiB(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  }
-  return -1.0;
-}
 
 nlohmann::json Train(const std::string& domain, const std::string& out) {
   std::vector<std::string> argv{Bin("pursuit"), "train", kExperiment, "--attach", "--domain",
@@ -107,8 +123,7 @@ TEST(HostilePeers, ARunBesideARogueGivesTheSameReturnsAndEveryServiceCountsWhatI
   const std::string out = FreshDir("hostile-rogue");
   Services services("161", out + "-logs");
   ASSERT_FALSE(StatusOf("161", "learner").empty()) << "the services did not come up";
-  std::map<pid_t, double> rss_before;
-  for (auto& p : services.processes) rss_before[p.Pid()] = ResidentMiB(p.Pid());
+  services.NoteMemory();
   ChildProcess rogue({Bin("pursuit_rogue_peer"), "--domain", "161", "--seconds", "600"},
                      out + "-rogue.log");
   std::this_thread::sleep_for(std::chrono::seconds(2));  // the rogue at work before the run
@@ -156,13 +171,7 @@ TEST(HostilePeers, ARunBesideARogueGivesTheSameReturnsAndEveryServiceCountsWhatI
   EXPECT_GT(Counter(learner[0], "refused_transitions"), 0);
   EXPECT_GT(Counter(learner[0], "refused_commands"), 0);
 
-  for (auto& p : services.processes) {
-    EXPECT_TRUE(p.Running());
-    const double after = ResidentMiB(p.Pid());
-    std::printf("pid %d: %.0f MiB before the rogue, %.0f MiB after\n", p.Pid(),
-                rss_before[p.Pid()], after);
-    EXPECT_LT(after, rss_before[p.Pid()] + 400.0);
-  }
+  services.ExpectRunningWithinBoundedMemory("the rogue");
   rogue.Stop();
 }
 
@@ -172,19 +181,12 @@ TEST(HostilePeers, AFloodLeavesTheServicesRunningWithinBoundedMemory) {
   const std::string out = FreshDir("hostile-flood");
   Services services("162", out + "-logs");
   ASSERT_FALSE(StatusOf("162", "learner").empty()) << "the services did not come up";
-  std::map<pid_t, double> rss_before;
-  for (auto& p : services.processes) rss_before[p.Pid()] = ResidentMiB(p.Pid());
+  services.NoteMemory();
   const auto flood = RunCommand(ShellCommand(
       {Bin("pursuit_rogue_peer"), "--domain", "162", "--seconds", "15", "--flood"}));
   ASSERT_EQ(flood.exit_code, 0) << flood.output;
   std::printf("the flood: %s", flood.output.c_str());
-  for (auto& p : services.processes) {
-    EXPECT_TRUE(p.Running());
-    const double after = ResidentMiB(p.Pid());
-    std::printf("pid %d: %.0f MiB before the flood, %.0f MiB after\n", p.Pid(),
-                rss_before[p.Pid()], after);
-    EXPECT_LT(after, rss_before[p.Pid()] + 400.0);
-  }
+  services.ExpectRunningWithinBoundedMemory("the flood");
   const auto report = Train("162", out);
   EXPECT_EQ(report["episodes"], 8);
 }
