@@ -49,14 +49,16 @@ struct Services {
   void NoteMemory() {
     for (auto& p : processes) rss_before[p.Pid()] = ResidentMiB(p.Pid());
   }
-  // Every service is still up, and grew by less than 400 MiB since NoteMemory() (it is printed).
+  // Every service is still up, and grew by less than 512 MiB since NoteMemory() (it is printed).
+  // The bound: a reader's 64 history slots each keep the largest payload they held (Fast DDS's
+  // default memory policy), 6.3 MB for the rogue's 2,000-row frame batches.
   void ExpectRunningWithinBoundedMemory(const std::string& since) {
     for (auto& p : processes) {
       EXPECT_TRUE(p.Running());
       const double after = ResidentMiB(p.Pid());
       std::printf("pid %d: %.0f MiB before %s, %.0f MiB after\n", p.Pid(), rss_before[p.Pid()],
                   since.c_str(), after);
-      EXPECT_LT(after, rss_before[p.Pid()] + 400.0);
+      EXPECT_LT(after, rss_before[p.Pid()] + 512.0);
     }
   }
 

@@ -95,11 +95,6 @@ dds::DataWriterQos WriterQos(Purpose purpose) {
 dds::DataReaderQos ReaderQos(Purpose purpose) {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
   Apply(purpose, qos);
-  // A reader's history slots keep the largest payload each ever held under Fast DDS's default
-  // policy (preallocated, grown on demand): a peer that sent a few oversize batches would pin
-  // depth x their size for the life of the process (perception grew from 80 to 389 MiB under
-  // the hostile-peer test's flood). Payloads are allocated per sample and freed once taken.
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
   return qos;
 }
 
