@@ -141,7 +141,9 @@ TEST(HostilePeers, ARunBesideARogueGivesTheSameReturnsAndEveryServiceCountsWhatI
                 t["duplicates_dropped"].get<double>(),
             0.0);
 
-  // Every service is still up, and counted what it refused.
+  // Every service is still up (checked first: a service missing below is then either dead or
+  // unheard), and counted what it refused.
+  services.ExpectRunningWithinBoundedMemory("the rogue");
   const auto simulator = StatusOf("161", "simulator");
   const auto perception = StatusOf("161", "perception");
   const auto learner = StatusOf("161", "learner");
@@ -172,8 +174,7 @@ TEST(HostilePeers, ARunBesideARogueGivesTheSameReturnsAndEveryServiceCountsWhatI
   EXPECT_GT(Counter(learner[0], "out_of_order_observations"), 0);
   EXPECT_GT(Counter(learner[0], "refused_transitions"), 0);
   EXPECT_GT(Counter(learner[0], "refused_commands"), 0);
-
-  services.ExpectRunningWithinBoundedMemory("the rogue");
+  EXPECT_GT(Counter(learner[0], "refused_batches"), 0);
   rogue.Stop();
 }
 

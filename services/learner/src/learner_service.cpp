@@ -309,13 +309,11 @@ void LearnerService::ActOn(std::vector<PendingObservation>& batch, bool taken_in
   // within milliseconds of its episode's first row, and rows that never meet theirs (another
   // run's, replayed from the topic's history to a restarted learner) must not pile up. Bounded
   // too. Appended, not assigned: ActOn also runs for released held rows while others wait.
-  constexpr double kMaxWaitS = 5.0;
   const double now = core::MonotonicSeconds();
   for (auto& o : still_waiting) {
     if (o.received_s == 0.0) o.received_s = now;
     if (now - o.received_s < kMaxWaitS) waiting_.push_back(std::move(o));
   }
-  constexpr size_t kMaxWaiting = 4096;
   if (waiting_.size() > kMaxWaiting) {
     waiting_.erase(waiting_.begin(), waiting_.end() - static_cast<ptrdiff_t>(kMaxWaiting));
   }
@@ -358,11 +356,21 @@ void LearnerService::OnCommand(msg::EpisodeCommand&& command) {
   it->second.next_step = 0;
   it->second.writer = 0;
   it->second.last_used = ++tick_;
-  if (!waiting_.empty()) {
-    std::vector<PendingObservation> batch = std::move(waiting_);
-    waiting_.clear();
-    ActOn(batch);
+  // Only a command makes a waiting row actionable, and only that command's rows: the others
+  // stay where they are (a flood of rows nobody commands costs one pass per accepted command,
+  // not one per batch received).
+  std::vector<PendingObservation> batch;
+  const double now = core::MonotonicSeconds();
+  auto kept = waiting_.begin();
+  for (auto& o : waiting_) {
+    if (o.row.env_id() == key.first && o.row.owner() == key.second) {
+      batch.push_back(std::move(o));
+    } else if (now - o.received_s < kMaxWaitS) {
+      *kept++ = std::move(o);
+    }
   }
+  waiting_.erase(kept, waiting_.end());
+  if (!batch.empty()) ActOn(batch);
 }
 
 void LearnerService::OnObservations(std::vector<msg::ObservationBatch>&& batches,
@@ -370,7 +378,13 @@ void LearnerService::OnObservations(std::vector<msg::ObservationBatch>&& batches
   std::vector<PendingObservation> mine;
   {
     std::vector<PendingObservation> rows;
-    for (size_t i = 0; i < batches.size(); ++i) AppendRowsToAnswer(batches[i], rows, writers[i]);
+    for (size_t i = 0; i < batches.size(); ++i) {
+      if (batches[i].rows().size() > kMaxRowsPerBatch) {  // more rows than any run sends at once
+        ++refused_batches_;
+        continue;
+      }
+      AppendRowsToAnswer(batches[i], rows, writers[i]);
+    }
     mine.reserve(rows.size());
     for (auto& r : rows) {
       if (behaviours_.count(r.row.behaviour()) != 0) mine.push_back(std::move(r));
@@ -378,8 +392,6 @@ void LearnerService::OnObservations(std::vector<msg::ObservationBatch>&& batches
   }
   if (mine.empty()) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  for (auto& o : waiting_) mine.push_back(std::move(o));
-  waiting_.clear();
   try {
     ActOn(mine);
   } catch (const std::exception& e) {  // never across the DDS callback
@@ -398,6 +410,7 @@ Counters LearnerService::CountersNow() const {
                      static_cast<double>(out_of_order_observations_.load())},
                     {"foreign_observations", static_cast<double>(foreign_observations_.load())},
                     {"refused_observations", static_cast<double>(refused_observations_.load())},
+                    {"refused_batches", static_cast<double>(refused_batches_.load())},
                     {"refused_transitions", static_cast<double>(refused_transitions_.load())},
                     {"refused_routes", static_cast<double>(refused_routes_.load())}};
   // Each hosted learner's own counters, and only those of the learners hosted here.

@@ -118,7 +118,11 @@ class LearnerService final : public Service {
   // sizes, if its values are finite and its step in range).
   static bool Fits(const msg::Transition& t, int observation_size, size_t action_size);
   std::map<std::string, std::unique_ptr<learn::Policy>> policies_;  // by behaviour + scenario
-  std::vector<PendingObservation> waiting_;  // observations that arrived before their command
+  // Observations that arrived before their command, oldest first: each waits at most
+  // kMaxWaitS, at most kMaxWaiting of them (the oldest go first).
+  std::vector<PendingObservation> waiting_;
+  static constexpr double kMaxWaitS = 5.0;
+  static constexpr size_t kMaxWaiting = 4096;
   // (episode, attempt, step) of the transitions received: a second copy is counted, not used.
   coord::TransitionLedger seen_transitions_;
   // Guards commands_, policies_, waiting_, held rows and seen_transitions_ across DDS callbacks.
@@ -132,6 +136,7 @@ class LearnerService final : public Service {
   std::atomic<uint64_t> out_of_order_observations_{0};
   std::atomic<uint64_t> foreign_observations_{0};
   std::atomic<uint64_t> refused_observations_{0};
+  std::atomic<uint64_t> refused_batches_{0};
   std::atomic<uint64_t> refused_transitions_{0};
   std::atomic<uint64_t> refused_routes_{0};
   // Where its checkpoints were trained (experiment and scenario), for their descriptions.
