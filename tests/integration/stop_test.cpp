@@ -1,7 +1,8 @@
 // Stop means stop (issue: many envs, fast and steady): SIGINT in the training, in a periodic
 // evaluation, in the final evaluation, in `pursuit eval` and in `pursuit probe` ends the command
 // within 3 s with exit status 130, stops the services it started, and a run's report.json says it
-// was interrupted and where; a second signal ends it at once. Domains 219-222, 224 and 225.
+// was interrupted and where; a second signal ends it at once; and in the last checkpoint and at
+// start-up. Domains 219-222, 224, 225, 164 and 165.
 //
 // The 3 s bound is the contract of the shipped build. CI runs these tests again in the asan preset
 // (Debug, -O0, AddressSanitizer), where every process, its DDS teardown included, runs several
@@ -112,6 +113,47 @@ TEST(Stop, SigintInAPeriodicEvaluationEndsTheRunWithin3Seconds) {
   const auto report = ReadJson(out + "/report.json");
   EXPECT_EQ(report["interrupted"]["phase"], "periodic evaluation") << report.dump(1);
   EXPECT_EQ(report["episodes"], 2);  // what training recorded stays
+}
+
+// A learner with a large replay debt at the end (replay ratio 1,000, 300 hidden units, trained in
+// the background): the last checkpoint waits for it to be paid, for about half a minute. A stop
+// there gives up waiting.
+TEST(Stop, SigintInTheLastCheckpointEndsTheRunWithin3Seconds) {
+  const std::string out = FreshDir("stop-last-checkpoint");
+  std::filesystem::remove(out + "-train.log");
+  ChildProcess train(
+      {Bin("pursuit"), "train", SourceDir() + "/deploy/experiments/head-swing-wfnn.yaml", "--out",
+       out, "--domain", "164", "--log-level", "info", "--set", "train.episodes=4", "--set",
+       "train.episodes_per_batch=4", "--set", "train.sync_replay=false", "--set",
+       "learner.replay_ratio=1000", "--set", "learner.wfnn.hidden=300", "--set", "eval.every=0", "--set", "services.simulators=1"},
+      out + "-train.log");
+  int rc = 0;
+  const double s = SecondsToStop(
+      train, [&] { return LogHas(out + "-train.log", "writing the last checkpoint"); }, rc);
+  EXPECT_EQ(rc, 130) << ReadText(out + "-train.log");
+  EXPECT_LT(s, kStopWithinS) << ReadText(out + "-train.log");
+  const auto report = ReadJson(out + "/report.json");
+  EXPECT_EQ(report["interrupted"]["phase"], "last checkpoint") << report.dump(1);
+  EXPECT_EQ(report["episodes"], 4);  // what training recorded stays
+  EXPECT_TRUE(report.contains("checkpoint_error")) << report.dump(1);  // and why none is listed
+}
+
+// Before any service is up: `--attach` to a domain with none waits for them.
+TEST(Stop, SigintInStartUpEndsTheRunWithin3Seconds) {
+  const std::string out = FreshDir("stop-start-up");
+  std::filesystem::remove(out + "-train.log");
+  ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--out", out, "--domain",
+                      "165", "--log-level", "info"},
+                     out + "-train.log");
+  int rc = 0;
+  const auto started = std::chrono::steady_clock::now();
+  const double s = SecondsToStop(
+      train, [&] { return std::chrono::steady_clock::now() - started > std::chrono::seconds(2); },
+      rc);
+  EXPECT_EQ(rc, 130) << ReadText(out + "-train.log");
+  EXPECT_LT(s, kStopWithinS) << ReadText(out + "-train.log");
+  EXPECT_NE(ReadText(out + "-train.log").find("nothing was trained"), std::string::npos)
+      << ReadText(out + "-train.log");
 }
 
 TEST(Stop, SigintInPursuitEvalEndsItWithin3Seconds) {

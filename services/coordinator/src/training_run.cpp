@@ -65,7 +65,8 @@ nlohmann::json TrainingRun::Run() {
   if (learning_) {
     checkpoints_ = std::make_unique<CheckpointClient>(
         participant_, id_, experiment_.train.behaviour, run_.File("checkpoints/latest"),
-        [this] { return publisher_.Published(); }, [this] { return watch_.Lost(); });
+        [this] { return publisher_.Published(); },
+        [this] { return watch_.Lost() || StopGraceOver(); });
   }
   if (options_.resume) Restore();
   runner_ = std::make_unique<EpisodeRunner>(
@@ -332,6 +333,7 @@ void TrainingRun::WaitForReceipt() {
 // there (the steps since were not learned from).
 std::string TrainingRun::FinalCheckpoint(ReportBuilder& report) {
   if (stop_ && streaming_ && boundary_ == 0) return "";  // no update to keep
+  core::Logger("coordinator")->info("writing the last checkpoint (the learner pays its replay debt first)");
   std::string checkpoint;
   try {
     const msg::CheckpointReply reply =
@@ -357,7 +359,15 @@ std::string TrainingRun::FinalCheckpoint(ReportBuilder& report) {
   return checkpoint;
 }
 
+bool TrainingRun::StopGraceOver() {
+  if (!stop_) return false;
+  const double now = core::MonotonicSeconds();
+  if (stop_seen_s_ < 0.0) stop_seen_s_ = now;
+  return now - stop_seen_s_ >= kCheckpointGraceAtStopS;
+}
+
 void TrainingRun::EnterPhase(const std::string& phase) {
+  if (stop_) StopGraceOver();  // the grace counts from here at the latest
   if (stop_ && stopped_in_.empty()) stopped_in_ = phase_;
   phase_ = phase;
 }

@@ -22,7 +22,7 @@ namespace pursuit::services {
 class CheckpointClient {
  public:
   // `published` reads the transitions published so far; `learner_gone` ends a wait for a
-  // learner that left the domain.
+  // reply: a learner that left the domain, or a stop that waited long enough.
   CheckpointClient(transport::Participant& participant, const std::string& coordinator_id,
                    std::string behaviour, std::string checkpoint_link,
                    std::function<uint64_t()> published, std::function<bool()> learner_gone);

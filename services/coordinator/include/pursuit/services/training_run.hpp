@@ -117,6 +117,12 @@ class TrainingRun {
   std::string phase_ = "start-up";
   std::string stopped_in_;
   void EnterPhase(const std::string& phase);
+  // A checkpoint (or replay barrier) under way when SIGINT/SIGTERM comes is waited for this
+  // long, then given up (the learner may still be paying a replay debt of minutes): a stop ends
+  // the command within 3 s. Counted from the first time the stop was seen.
+  static constexpr double kCheckpointGraceAtStopS = 1.5;
+  double stop_seen_s_ = -1.0;
+  bool StopGraceOver();
 };
 
 }  // namespace pursuit::services
