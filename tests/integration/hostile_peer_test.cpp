@@ -42,6 +42,15 @@ double ResidentMiB(pid_t pid) {
   return -1.0;
 }
 
+// The growth allowed. Under AddressSanitizer (CI's second stage) every process also keeps up to
+// 256 MiB of freed blocks in quarantine, and every block carries redzones: the bound is doubled,
+// as stop_test.cpp doubles its time bound there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kGrowthBoundMiB = 1024.0;
+#else
+constexpr double kGrowthBoundMiB = 512.0;
+#endif
+
 struct Services {
   std::vector<ChildProcess> processes;
   std::map<pid_t, double> rss_before;  // MiB, at NoteMemory()
@@ -49,7 +58,8 @@ struct Services {
   void NoteMemory() {
     for (auto& p : processes) rss_before[p.Pid()] = ResidentMiB(p.Pid());
   }
-  // Every service is still up, and grew by less than 512 MiB since NoteMemory() (it is printed).
+  // Every service is still up, and grew by less than kGrowthBoundMiB since NoteMemory() (it is
+  // printed).
   // The bound: a reader's 64 history slots each keep the largest payload they held (Fast DDS's
   // default memory policy), 6.3 MB for the rogue's 2,000-row frame batches.
   void ExpectRunningWithinBoundedMemory(const std::string& since) {
@@ -58,7 +68,7 @@ struct Services {
       const double after = ResidentMiB(p.Pid());
       std::printf("pid %d: %.0f MiB before %s, %.0f MiB after\n", p.Pid(), rss_before[p.Pid()],
                   since.c_str(), after);
-      EXPECT_LT(after, rss_before[p.Pid()] + 512.0);
+      EXPECT_LT(after, rss_before[p.Pid()] + kGrowthBoundMiB);
     }
   }
 
