@@ -115,17 +115,17 @@ TEST(Stop, SigintInAPeriodicEvaluationEndsTheRunWithin3Seconds) {
   EXPECT_EQ(report["episodes"], 2);  // what training recorded stays
 }
 
-// A learner with a large replay debt at the end (replay ratio 1,000, 300 hidden units, trained in
-// the background): the last checkpoint waits for it to be paid, for about half a minute. A stop
-// there gives up waiting.
+// A learner with a large replay debt at the end (replay ratio 1,000, 100 hidden units, trained in
+// the background): the last checkpoint waits for it to be paid, for about 10 s. A stop there gives
+// up waiting.
 TEST(Stop, SigintInTheLastCheckpointEndsTheRunWithin3Seconds) {
   const std::string out = FreshDir("stop-last-checkpoint");
   std::filesystem::remove(out + "-train.log");
   ChildProcess train(
       {Bin("pursuit"), "train", SourceDir() + "/deploy/experiments/head-swing-wfnn.yaml", "--out",
-       out, "--domain", "164", "--log-level", "info", "--set", "train.episodes=4", "--set",
+       out, "--domain", "164", "--log-level", "info", "--set", "train.episodes=8", "--set",
        "train.episodes_per_batch=4", "--set", "train.sync_replay=false", "--set",
-       "learner.replay_ratio=1000", "--set", "learner.wfnn.hidden=300", "--set", "eval.every=0", "--set", "services.simulators=1"},
+       "learner.replay_ratio=1000", "--set", "learner.wfnn.hidden=100", "--set", "eval.every=0", "--set", "services.simulators=1"},
       out + "-train.log");
   int rc = 0;
   const double s = SecondsToStop(
@@ -134,7 +134,7 @@ TEST(Stop, SigintInTheLastCheckpointEndsTheRunWithin3Seconds) {
   EXPECT_LT(s, kStopWithinS) << ReadText(out + "-train.log");
   const auto report = ReadJson(out + "/report.json");
   EXPECT_EQ(report["interrupted"]["phase"], "last checkpoint") << report.dump(1);
-  EXPECT_EQ(report["episodes"], 4);  // what training recorded stays
+  EXPECT_EQ(report["episodes"], 8);  // what training recorded stays
   EXPECT_TRUE(report.contains("checkpoint_error")) << report.dump(1);  // and why none is listed
 }
 
@@ -146,10 +146,8 @@ TEST(Stop, SigintInStartUpEndsTheRunWithin3Seconds) {
                       "165", "--log-level", "info"},
                      out + "-train.log");
   int rc = 0;
-  const auto started = std::chrono::steady_clock::now();
   const double s = SecondsToStop(
-      train, [&] { return std::chrono::steady_clock::now() - started > std::chrono::seconds(2); },
-      rc);
+      train, [&] { return LogHas(out + "-train.log", "waiting for the "); }, rc);
   EXPECT_EQ(rc, 130) << ReadText(out + "-train.log");
   EXPECT_LT(s, kStopWithinS) << ReadText(out + "-train.log");
   EXPECT_NE(ReadText(out + "-train.log").find("nothing was trained"), std::string::npos)

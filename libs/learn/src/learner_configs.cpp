@@ -11,7 +11,7 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w) {
   n.RejectUnknownKeys({"wires", "hidden", "learning_rate", "gamma", "smoothing", "epsilon",
                        "update", "advantage_k_per_second", "exploration_std", "replay_capacity",
                        "publish_every", "target_sync_every", "seed", "state_scale",
-                       "state_offset", "inputs"});
+                       "state_offset", "inputs", "reward"});
   w.wires = n.GetInt("wires", w.wires, 1, 256);
   w.hidden = n.GetInt("hidden", w.hidden, 1, 4096);
   w.learning_rate = n.GetDouble("learning_rate", w.learning_rate, 1e-9, 10.0);
@@ -31,6 +31,7 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w) {
   w.state_offset = n.GetDoubleList("state_offset", w.state_offset);
   // Their sizes are checked against the training scenario's observation in FitLearners.
   w.inputs = n.GetStringList("inputs", w.inputs);
+  w.reward = n.GetString("reward", w.reward);
   if (!w.inputs.empty()) {
     if (n.Has("state_scale") || n.Has("state_offset")) {
       n.Problems().Add(n.Where("inputs") +
@@ -125,6 +126,18 @@ std::string FitLearners(LearnerConfigs& configs, const LearnerSpec& spec,
       for (const auto& n : spec.observation_names) known += (known.empty() ? "" : ", ") + n;
       return "learner.wfnn.inputs names " + unknown + ", which the scenario does not observe (" +
              (known.empty() ? "it names none of its values" : "it observes " + known) + ")";
+    }
+  }
+  configs.wfnn_reward_view = nullptr;
+  if (!configs.wfnn.reward.empty()) {
+    const auto view = spec.reward_views.find(configs.wfnn.reward);
+    if (view != spec.reward_views.end()) {
+      configs.wfnn_reward_view = view->second;
+    } else if (behaviour == "wfnn") {
+      std::string known;
+      for (const auto& [name, unused] : spec.reward_views) known += (known.empty() ? "" : ", ") + name;
+      return "learner.wfnn.reward names " + configs.wfnn.reward + ", which the scenario does not offer (" +
+             (known.empty() ? "it offers only its own reward" : "it offers " + known) + ")";
     }
   }
   // WFNN scales its state per value: only a scaling of the scenario's size fits it.

@@ -38,7 +38,7 @@ class PpoHostedLearner final : public HostedLearner {
 
   std::string Name() const override { return "ppo"; }
   LearnerSpec Spec() const override {
-    return {config_.observation_size, config_.action_low, config_.action_high, 0.0};
+    return {config_.observation_size, config_.action_low, config_.action_high, 0.0, {}, {}};
   }
 
   size_t Quota() const override {

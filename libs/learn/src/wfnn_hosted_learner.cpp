@@ -24,11 +24,13 @@ class WfnnHostedLearner final : public HostedLearner {
       : config_(configs.wfnn),
         replay_ratio_(configs.replay_ratio),
         min_replay_(configs.min_replay),
+        reward_view_(configs.wfnn_reward_view),
         learner_(std::make_shared<WfnnLearner>(configs.wfnn)) {}
 
   std::string Name() const override { return std::string(kWfnnAlgorithm); }
   LearnerSpec Spec() const override {
-    return {config_.state_size, config_.action_low, config_.action_high, config_.control_period_s};
+    return {config_.state_size, config_.action_low, config_.action_high, config_.control_period_s,
+            {}, {}};
   }
 
   Matrix Act(const std::vector<StepKey>& keys, const Matrix& observations) override {
@@ -46,7 +48,18 @@ class WfnnHostedLearner final : public HostedLearner {
         s.next_observation.size() != s.observation.size()) {
       return false;  // another robot's experience
     }
-    if (learner->Add(s.observation, s.action, s.reward, s.next_observation, s.terminated)) {
+    double reward = s.reward;
+    bool terminated = s.terminated;
+    if (reward_view_) {  // this learner's own reward and termination (learner.wfnn.reward)
+      const auto viewed = reward_view_(s.observation, s.action, s.next_observation, s.terminated);
+      if (!viewed) {
+        ++not_viewed_;
+        return false;
+      }
+      reward = viewed->reward;
+      terminated = viewed->terminated;
+    }
+    if (learner->Add(s.observation, s.action, reward, s.next_observation, terminated)) {
       std::lock_guard<std::mutex> lock(train_mutex_);
       (deferred ? deferred_owed_ : owed_) += replay_ratio_;
       train_cv_.notify_all();
@@ -121,9 +134,11 @@ class WfnnHostedLearner final : public HostedLearner {
 
   LearnerCounters Counters() const override {
     const auto learner = Current();
-    return {{"replay_updates", static_cast<double>(updates_.load())},
+    LearnerCounters counters{{"replay_updates", static_cast<double>(updates_.load())},
             {"replay_size", static_cast<double>(learner->ReplaySize())},
             {"policy_version", static_cast<double>(learner->Version())}};
+    if (reward_view_) counters.push_back({"not_viewed", static_cast<double>(not_viewed_.load())});
+    return counters;
   }
 
  private:
@@ -139,6 +154,8 @@ class WfnnHostedLearner final : public HostedLearner {
   const WfnnConfig config_;
   const double replay_ratio_;
   const int min_replay_;
+  const RewardView reward_view_;          // empty: the env's reward
+  std::atomic<uint64_t> not_viewed_{0};   // transitions the view did not take
   // Shared by every env. Replaced only by a restore (under both locks); read it through
   // Current().
   std::shared_ptr<WfnnLearner> learner_;

@@ -19,7 +19,7 @@ learn::LearnerSpec LearnerSpecOf(const Scenario& scenario) {
   const ActionSpec action = scenario.Action();
   const ObservationSpec observation = scenario.Observation();
   return {observation.size, action.low, action.high, scenario.ControlPeriodS(),
-          observation.names};
+          observation.names, scenario.RewardViews()};
 }
 
 std::unique_ptr<learn::Policy> MakePolicy(const std::string& spec, const Scenario& scenario,

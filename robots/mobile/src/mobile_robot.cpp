@@ -14,6 +14,7 @@
 #include "pursuit/robots/mobile/mobile_features.hpp"
 #include "pursuit/robots/mobile/mobile_metrics.hpp"
 #include "pursuit/robots/mobile/mobile_observation.hpp"
+#include "pursuit/robots/mobile/mobile_reward_views.hpp"
 #include "pursuit/robots/mobile/mobile_scenario.hpp"
 
 namespace pursuit::robots::mobile {
@@ -78,6 +79,7 @@ class MobileScenario final : public Scenario {
     return {{-1.0, -1.0}, {1.0, 1.0}, {"translation_of_max", "rotation_of_max"}};
   }
   double ControlPeriodS() const override { return 1.0 / config_.control_hz; }
+  learn::RewardViews RewardViews() const override { return MobileRewardViews(config_.reward); }
   std::unique_ptr<learn::Policy> MakeBaseline(const std::string& name) const override {
     learn::MobileControllerConfig c;
     c.max_translation_mps = config_.drive.max_translation_mps;

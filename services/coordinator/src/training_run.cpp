@@ -94,6 +94,9 @@ nlohmann::json TrainingRun::Run() {
 void TrainingRun::WaitForPeers() {
   std::vector<std::string> needed{"simulator", "perception", "learner"};
   if (!experiment_.eval.scenarios.empty()) needed.push_back("evaluator");
+  core::Logger("coordinator")
+      ->info("waiting for the {} services (up to {:.0f} s)", core::JoinNames(needed),
+             experiment_.services.wait_for_services_s);
   WaitForServices(peers_, needed, experiment_.services.wait_for_services_s, &stop_);
   watch_.Enrol();
   publisher_.WaitForReaders(watch_.Count(), 10.0);
@@ -333,7 +336,9 @@ void TrainingRun::WaitForReceipt() {
 // there (the steps since were not learned from).
 std::string TrainingRun::FinalCheckpoint(ReportBuilder& report) {
   if (stop_ && streaming_ && boundary_ == 0) return "";  // no update to keep
-  core::Logger("coordinator")->info("writing the last checkpoint (the learner pays its replay debt first)");
+  checkpoint_for_the_stop_ = stop_;  // asked after the stop: waited for as long as it takes
+  core::Logger("coordinator")
+      ->info("writing the last checkpoint (the learner pays its replay debt first)");
   std::string checkpoint;
   try {
     const msg::CheckpointReply reply =
@@ -360,7 +365,7 @@ std::string TrainingRun::FinalCheckpoint(ReportBuilder& report) {
 }
 
 bool TrainingRun::StopGraceOver() {
-  if (!stop_) return false;
+  if (!stop_ || checkpoint_for_the_stop_) return false;
   const double now = core::MonotonicSeconds();
   if (stop_seen_s_ < 0.0) stop_seen_s_ = now;
   return now - stop_seen_s_ >= kCheckpointGraceAtStopS;

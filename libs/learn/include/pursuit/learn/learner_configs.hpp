@@ -9,6 +9,7 @@
 #include "pursuit/core/config_node.hpp"
 #include "pursuit/learn/learners.hpp"
 #include "pursuit/learn/ppo_config.hpp"
+#include "pursuit/learn/reward_view.hpp"
 #include "pursuit/learn/wfnn_config.hpp"
 
 namespace pursuit::learn {
@@ -23,6 +24,8 @@ struct LearnerConfigs {
   double replay_ratio = 10;  // replay updates owed per transition received (seed 001: "replayed
                              // repeatedly"); the learner trains until it has paid them
   int min_replay = 200;      // no training before the buffer holds this many transitions
+  // learner.wfnn.reward's view of the training scenario (FitLearners), empty: the env's reward.
+  RewardView wfnn_reward_view;
 };
 
 // Keys the learners own at the top level of an experiment, and under its `learner` mapping.

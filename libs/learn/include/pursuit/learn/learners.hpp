@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pursuit/learn/policy.hpp"
+#include "pursuit/learn/reward_view.hpp"
 
 namespace pursuit::learn {
 
@@ -23,6 +24,7 @@ struct LearnerSpec {
   std::vector<double> action_high;
   double control_period_s = 0.0;
   std::vector<std::string> observation_names;  // one per value, where the scenario names them
+  RewardViews reward_views;  // the scenario's readings of its reward, for learner.wfnn.reward
 };
 
 struct LearnerTraits {

@@ -46,6 +46,10 @@ struct WfnnConfig {
   // reach the network as 0 and never move its weights. Set with learner.wfnn.inputs, which then
   // takes the place of state_scale/state_offset (the inputs are used as observed).
   std::vector<std::string> inputs;
+  // The training scenario's reading of its reward to learn from (learner.wfnn.reward: "servo",
+  // "wander" on the mobile robot), in place of the env's: empty, the env's own. A transition the
+  // view does not take (a servo step with no target tracked) is not learned from.
+  std::string reward;
 
   // n wires (action, value) output by the network, 0.4 rad/s apart at start over +-1.6 rad/s.
   int wires = 9;

@@ -25,6 +25,7 @@
 #include "pursuit/coord/transition_assembler.hpp"
 #include "pursuit/core/config_node.hpp"
 #include "pursuit/learn/policy.hpp"
+#include "pursuit/learn/reward_view.hpp"
 #include "pursuit/perception/template_tracker.hpp"
 #include "pursuit/sim/env.hpp"
 
@@ -78,6 +79,9 @@ class Scenario {
   virtual ObservationSpec Observation() const = 0;
   virtual ActionSpec Action() const = 0;
   virtual double ControlPeriodS() const = 0;
+  // Readings of this scenario's reward from its observation alone, by name, for learners that
+  // learn from steps another behaviour acted (learner.wfnn.reward; none by default).
+  virtual learn::RewardViews RewardViews() const { return {}; }
   // A hand-coded baseline of this robot calibrated for this scenario. Throws core::UsageError
   // naming the policy and the scenario when the baseline cannot act here (e.g. gait-steer in a
   // direct-mode snake scenario).

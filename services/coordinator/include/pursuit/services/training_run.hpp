@@ -119,9 +119,12 @@ class TrainingRun {
   void EnterPhase(const std::string& phase);
   // A checkpoint (or replay barrier) under way when SIGINT/SIGTERM comes is waited for this
   // long, then given up (the learner may still be paying a replay debt of minutes): a stop ends
-  // the command within 3 s. Counted from the first time the stop was seen.
+  // the command within 3 s. Counted from the first time the stop was seen. The last checkpoint
+  // asked because of the stop is waited for as before (the learner answers it at once unless it
+  // owes replay updates).
   static constexpr double kCheckpointGraceAtStopS = 1.5;
   double stop_seen_s_ = -1.0;
+  bool checkpoint_for_the_stop_ = false;
   bool StopGraceOver();
 };
 
