@@ -117,15 +117,23 @@ void LearnerService::WorkLoop(Hosted& hosted) {
 void LearnerService::OnExperience(msg::Experience&& e) {
   const double now = core::MonotonicSeconds();
   std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<const msg::Transition*> fresh;
+  // Each hosted learner's sizes, once per batch; each transition checked once against each.
+  std::vector<std::pair<int, size_t>> sizes;
+  for (const auto& [name, hosted] : learners_) {
+    const learn::LearnerSpec spec = hosted.learner->Spec();
+    sizes.emplace_back(spec.observation_size, spec.action_low.size());
+  }
+  // The fresh transitions, and which learners (in learners_'s order) take each.
+  std::vector<std::pair<const msg::Transition*, std::vector<bool>>> fresh;
   fresh.reserve(e.transitions().size());
   size_t refused = 0;
   for (const auto& t : e.transitions()) {
+    std::vector<bool> fits(sizes.size());
     // (A service that hosts only hand-coded controllers takes any well-formed transition.)
     bool fits_one = learners_.empty() && Fits(t, -1, 0);
-    for (const auto& [name, hosted] : learners_) {
-      const learn::LearnerSpec spec = hosted.learner->Spec();
-      fits_one = fits_one || Fits(t, spec.observation_size, spec.action_low.size());
+    for (size_t i = 0; i < sizes.size(); ++i) {
+      fits[i] = Fits(t, sizes[i].first, sizes[i].second);
+      fits_one = fits_one || fits[i];
     }
     if (!fits_one) {
       ++refused;
@@ -141,14 +149,15 @@ void LearnerService::OnExperience(msg::Experience&& e) {
       ++duplicate_transitions_;
       continue;
     }
-    fresh.push_back(&t);
+    fresh.emplace_back(&t, std::move(fits));
   }
+  size_t index = 0;
   for (auto& [name, hosted] : learners_) {
+    const size_t i = index++;
     try {
-      const learn::LearnerSpec spec = hosted.learner->Spec();
       bool updated = false;
-      for (const auto* t : fresh) {
-        if (!Fits(*t, spec.observation_size, spec.action_low.size())) continue;
+      for (const auto& [t, fits] : fresh) {
+        if (!fits[i]) continue;
         updated = hosted.learner->Receive(ToStep(*t), e.replay_at_barrier(), now) || updated;
       }
       if (updated) ReleaseHeld(hosted);
