@@ -1,19 +1,24 @@
-// learner.wfnn.inputs: a behaviour that sees part of a shared observation picks its values by
-// name; the others reach the network as 0, so they cannot move its actions.
+// A behaviour that learns from a shared observation. learner.wfnn.inputs: it picks its values by
+// name; the others reach the network as 0, so they cannot move its actions. learner.wfnn.reward:
+// it reads its own reward and termination through one of the scenario's views, and the steps the
+// view does not take are not learned from.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "pursuit/core/config_node.hpp"
+#include "pursuit/learn/hosted_learner.hpp"
 #include "pursuit/learn/learner_configs.hpp"
+#include "pursuit/learn/learners.hpp"
 #include "pursuit/learn/wfnn.hpp"
 
 namespace pursuit::learn {
 namespace {
 
 LearnerSpec Spec() {
-  return {4, {-1.0}, {1.0}, 0.1, {"grid", "x", "y", "t"}};
+  return {4, {-1.0}, {1.0}, 0.1, {"grid", "x", "y", "t"}, {}};
 }
 
 LearnerConfigs Read(const std::string& yaml) {
@@ -58,6 +63,71 @@ TEST(LearnerInputs, InputsAndAStateScaleTogetherAreAProblemOfTheFile) {
               std::string::npos)
         << e.what();
   }
+}
+
+// A view that takes steps whose first value is positive, and pays the second value.
+LearnerSpec ViewSpec() {
+  LearnerSpec spec{2, {-1.0}, {1.0}, 0.1, {"mine", "pay"}, {}};
+  spec.reward_views["own"] = [](const Eigen::VectorXd& o, const Eigen::VectorXd& /*a*/,
+                                const Eigen::VectorXd& next,
+                                bool terminated) -> std::optional<ViewedStep> {
+    if (o[0] <= 0.0) return std::nullopt;
+    return ViewedStep{next[1], terminated || next[1] < -5.0};
+  };
+  return spec;
+}
+
+double CounterOf(const HostedLearner& l, const std::string& name) {
+  for (const auto& [k, v] : l.Counters()) {
+    if (k == name) return v;
+  }
+  return -1.0;
+}
+
+ExperienceStep Step(double mine, double pay) {
+  ExperienceStep s;
+  s.observation = (Eigen::VectorXd(2) << mine, 0.0).finished();
+  s.action = (Eigen::VectorXd(1) << 0.1).finished();
+  s.reward = 100.0;  // the env's: not the view's
+  s.next_observation = (Eigen::VectorXd(2) << mine, pay).finished();
+  return s;
+}
+
+// A learner fitted to ViewSpec(), given 10 steps: 5 the view takes, 5 it does not.
+std::unique_ptr<HostedLearner> HostedAfterTenSteps(LearnerConfigs& configs) {
+  EXPECT_EQ(FitLearners(configs, ViewSpec(), "wfnn"), "");
+  auto hosted = FindLearner("wfnn")->host(configs);
+  for (int i = 0; i < 10; ++i) hosted->Receive(Step(i % 2 == 0 ? 1.0 : -1.0, -0.5), false, 0.0);
+  return hosted;
+}
+
+TEST(LearnerRewardView, OnlyTheStepsTheViewTakesAreLearnedFrom) {
+  LearnerConfigs configs = Read("learner: {wfnn: {reward: own, inputs: [mine, pay]}}");
+  const auto hosted = HostedAfterTenSteps(configs);
+  EXPECT_TRUE(configs.wfnn_reward_view);
+  EXPECT_EQ(CounterOf(*hosted, "replay_size"), 5.0);
+  EXPECT_EQ(CounterOf(*hosted, "not_viewed"), 5.0);
+}
+
+TEST(LearnerRewardView, WithoutOneEveryStepIsLearnedFromWithTheEnvsReward) {
+  LearnerConfigs configs = Read("learner: {wfnn: {inputs: [mine, pay]}}");
+  const auto hosted = HostedAfterTenSteps(configs);
+  EXPECT_FALSE(configs.wfnn_reward_view);
+  EXPECT_EQ(CounterOf(*hosted, "replay_size"), 10.0);
+  EXPECT_EQ(CounterOf(*hosted, "not_viewed"), -1.0);  // not counted: no view
+}
+
+TEST(LearnerRewardView, AnUnknownViewIsRefusedWithTheViewsTheScenarioOffers) {
+  LearnerConfigs configs = Read("learner: {wfnn: {reward: servo}}");
+  std::string why = FitLearners(configs, ViewSpec(), "wfnn");
+  EXPECT_NE(why.find("learner.wfnn.reward names servo, which the scenario does not offer (it "
+                     "offers own)"),
+            std::string::npos)
+      << why;
+  LearnerSpec plain = ViewSpec();
+  plain.reward_views.clear();
+  why = FitLearners(configs, plain, "wfnn");
+  EXPECT_NE(why.find("it offers only its own reward"), std::string::npos) << why;
 }
 
 }  // namespace

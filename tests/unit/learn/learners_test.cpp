@@ -100,7 +100,7 @@ TEST(Learners, OneThatCannotActInTheSpecSaysWhy) {
             std::string::npos)
       << LearnerCannotAct("wfnn", snake);
   EXPECT_THROW(MakeLearner("wfnn", snake), core::UsageError);
-  EXPECT_NE(LearnerCannotAct("ppo", LearnerSpec{5, {}, {}, 0.1, {}}).find("bounded action"),
+  EXPECT_NE(LearnerCannotAct("ppo", LearnerSpec{5, {}, {}, 0.1, {}, {}}).find("bounded action"),
             std::string::npos);
   EXPECT_NE(LearnerCannotAct("pid", snake).find("known learners: ppo, wfnn"), std::string::npos);
 }

@@ -360,7 +360,7 @@ TEST(WfnnLearner, ActAndTrainStepsRunConcurrently) {
 }
 
 TEST(WfnnLearner, RegistryMakesAnUntrainedHeadLearner) {
-  auto policy = MakeLearner("wfnn", LearnerSpec{5, {-1.5}, {1.5}, 1.0 / 15.0, {}});
+  auto policy = MakeLearner("wfnn", LearnerSpec{5, {-1.5}, {1.5}, 1.0 / 15.0, {}, {}});
   ASSERT_NE(policy, nullptr);
   EXPECT_EQ(policy->Name(), "wfnn");
   EXPECT_EQ(policy->ObservationSize(), 5);
