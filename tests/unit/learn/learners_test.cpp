@@ -82,20 +82,20 @@ TEST(Learners, AreRegisteredByNameWithWhatKindOfLearnerEachIs) {
 }
 
 TEST(Learners, AnUntrainedLearnerTakesTheScenariosSpec) {
-  const LearnerSpec head{5, {-1.5}, {1.5}, 1.0 / 15.0, {}};
+  const LearnerSpec head{5, {-1.5}, {1.5}, 1.0 / 15.0, {}, {}};
   const auto wfnn = MakeLearner("wfnn", head);
   EXPECT_EQ(wfnn->ObservationSize(), 5);
   EXPECT_EQ(wfnn->ActionSize(), 1);
   EXPECT_EQ(dynamic_cast<WfnnLearner*>(wfnn.get())->Config().action_high[0], 1.5);
   const LearnerSpec snake{49, std::vector<double>(8, -1.0), std::vector<double>(8, 1.0), 0.05,
-                          {}};
+                          {}, {}};
   const auto ppo = MakeLearner("ppo", snake);
   EXPECT_EQ(ppo->ObservationSize(), 49);
   EXPECT_EQ(ppo->ActionSize(), 8);
 }
 
 TEST(Learners, OneThatCannotActInTheSpecSaysWhy) {
-  const LearnerSpec snake{49, {-1.0}, {1.0}, 0.05, {}};
+  const LearnerSpec snake{49, {-1.0}, {1.0}, 0.05, {}, {}};
   EXPECT_NE(LearnerCannotAct("wfnn", snake).find("the scenario observes 49 values"),
             std::string::npos)
       << LearnerCannotAct("wfnn", snake);
