@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "pursuit/core/errors.hpp"
+
 namespace pursuit::learn {
 
 namespace {
@@ -122,8 +124,7 @@ std::string FitLearners(LearnerConfigs& configs, const LearnerSpec& spec,
       configs.wfnn.state_scale = scale;
       configs.wfnn.state_offset.assign(scale.size(), 0.0);
     } else if (behaviour == "wfnn") {
-      std::string known;
-      for (const auto& n : spec.observation_names) known += (known.empty() ? "" : ", ") + n;
+      const std::string known = core::JoinNames(spec.observation_names);
       return "learner.wfnn.inputs names " + unknown + ", which the scenario does not observe (" +
              (known.empty() ? "it names none of its values" : "it observes " + known) + ")";
     }
@@ -134,10 +135,13 @@ std::string FitLearners(LearnerConfigs& configs, const LearnerSpec& spec,
     if (view != spec.reward_views.end()) {
       configs.wfnn_reward_view = view->second;
     } else if (behaviour == "wfnn") {
-      std::string known;
-      for (const auto& [name, unused] : spec.reward_views) known += (known.empty() ? "" : ", ") + name;
-      return "learner.wfnn.reward names " + configs.wfnn.reward + ", which the scenario does not offer (" +
-             (known.empty() ? "it offers only its own reward" : "it offers " + known) + ")";
+      std::vector<std::string> offered;
+      for (const auto& [name, unused] : spec.reward_views) offered.push_back(name);
+      return "learner.wfnn.reward names " + configs.wfnn.reward +
+             ", which the scenario does not offer (" +
+             (offered.empty() ? "it offers only its own reward"
+                              : "it offers " + core::JoinNames(offered)) +
+             ")";
     }
   }
   // WFNN scales its state per value: only a scaling of the scenario's size fits it.

@@ -123,18 +123,18 @@ void LearnerService::OnExperience(msg::Experience&& e) {
     const learn::LearnerSpec spec = hosted.learner->Spec();
     sizes.emplace_back(spec.observation_size, spec.action_low.size());
   }
-  // The fresh transitions, and which learners (in learners_'s order) take each.
-  std::vector<std::pair<const msg::Transition*, std::vector<bool>>> fresh;
+  // The fresh transitions, and which learners take each: bit i for the i-th of learners_ (a
+  // service hosts one learner per registered learner kind, far fewer than 64).
+  std::vector<std::pair<const msg::Transition*, uint64_t>> fresh;
   fresh.reserve(e.transitions().size());
   size_t refused = 0;
   for (const auto& t : e.transitions()) {
-    std::vector<bool> fits(sizes.size());
-    // (A service that hosts only hand-coded controllers takes any well-formed transition.)
-    bool fits_one = learners_.empty() && Fits(t, -1, 0);
-    for (size_t i = 0; i < sizes.size(); ++i) {
-      fits[i] = Fits(t, sizes[i].first, sizes[i].second);
-      fits_one = fits_one || fits[i];
+    uint64_t fits = 0;
+    for (size_t i = 0; i < sizes.size() && i < 64; ++i) {
+      if (Fits(t, sizes[i].first, sizes[i].second)) fits |= uint64_t{1} << i;
     }
+    // (A service that hosts only hand-coded controllers takes any well-formed transition.)
+    const bool fits_one = fits != 0 || (learners_.empty() && Fits(t, -1, 0));
     if (!fits_one) {
       ++refused;
       if (LogThisRefusal(++refused_transitions_)) {
@@ -149,7 +149,7 @@ void LearnerService::OnExperience(msg::Experience&& e) {
       ++duplicate_transitions_;
       continue;
     }
-    fresh.emplace_back(&t, std::move(fits));
+    fresh.emplace_back(&t, fits);
   }
   size_t index = 0;
   for (auto& [name, hosted] : learners_) {
@@ -157,7 +157,7 @@ void LearnerService::OnExperience(msg::Experience&& e) {
     try {
       bool updated = false;
       for (const auto& [t, fits] : fresh) {
-        if (!fits[i]) continue;
+        if (i >= 64 || (fits >> i & 1U) == 0) continue;
         updated = hosted.learner->Receive(ToStep(*t), e.replay_at_barrier(), now) || updated;
       }
       if (updated) ReleaseHeld(hosted);
