@@ -179,7 +179,7 @@ TEST(CliBadInput, EvalUnknownScenarioAndPolicyListTheKnownOnes) {
   r = RunCommand(Bin("pursuit") + " eval --policy pid --scenario head/swing --domain 143");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("(known: gait-steer, hardwired, hardwired-servo, hardwired-wander, ppo, "
-                          "proportional, tpm, wfnn)"),
+                          "proportional, tpm, wfnn, wfnn-team)"),
             std::string::npos)
       << r.output;
 }
@@ -223,7 +223,7 @@ TEST(CliBadInput, MissingCheckpointIsNamed) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("'/nonexistent/checkpoints/latest' is neither a built-in controller "
                           "(known: gait-steer, hardwired, hardwired-servo, hardwired-wander, ppo, "
-                          "proportional, tpm, wfnn) nor an existing checkpoint file"),
+                          "proportional, tpm, wfnn, wfnn-team) nor an existing checkpoint file"),
             std::string::npos)
       << r.output;
 }

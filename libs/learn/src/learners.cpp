@@ -12,6 +12,7 @@
 #include "pursuit/learn/learner_configs.hpp"
 #include "pursuit/learn/ppo_learner.hpp"
 #include "pursuit/learn/wfnn.hpp"
+#include "pursuit/learn/wfnn_team.hpp"
 
 namespace pursuit::learn {
 
@@ -42,6 +43,12 @@ std::unique_ptr<Policy> LoadWfnn(const std::string& bytes) {
   return learner;
 }
 
+std::unique_ptr<Policy> LoadWfnnTeam(const std::string& bytes) {
+  auto team = std::make_unique<WfnnTeamPolicy>(DeserializeWfnnTeam(bytes));
+  team->SetExploration(false);
+  return team;
+}
+
 std::vector<LearnerTraits>& MutableLearners() {
   static std::vector<LearnerTraits> learners{
       {"ppo", /*on_policy=*/true, /*replays=*/false,
@@ -52,6 +59,10 @@ std::vector<LearnerTraits>& MutableLearners() {
        [](const LearnerConfigs& c) { return MakeWfnnHostedLearner(c); },
        [](const LearnerConfigs& c) { return std::make_unique<WfnnLearner>(c.wfnn); },
        std::string(kWfnnMagic), LoadWfnn},
+      {std::string(kWfnnTeamAlgorithm), /*on_policy=*/false, /*replays=*/true,
+       [](const LearnerConfigs& c) { return MakeWfnnTeamHostedLearner(c); },
+       [](const LearnerConfigs& c) { return std::make_unique<WfnnTeamPolicy>(c.wfnn_team); },
+       std::string(kWfnnTeamMagic), LoadWfnnTeam},
   };
   return learners;
 }
@@ -117,9 +128,13 @@ std::unique_ptr<Policy> LoadLearnerCheckpoint(const std::string& path, int obser
   } catch (const CheckpointFormatError& e) {
     throw CheckpointFormatError("checkpoint " + path + ": " + e.what());
   }
+  // The longest magic the bytes begin with ("pursuit-wfnn-team" begins with "pursuit-wfnn").
   const LearnerTraits* learner = nullptr;
   for (const auto& l : Learners()) {
-    if (!l.magic.empty() && l.load && data.rfind(l.magic, 0) == 0) learner = &l;
+    if (!l.magic.empty() && l.load && data.rfind(l.magic, 0) == 0 &&
+        (learner == nullptr || l.magic.size() > learner->magic.size())) {
+      learner = &l;
+    }
   }
   if (learner == nullptr) {
     throw CheckpointFormatError("checkpoint " + path +

@@ -73,7 +73,9 @@ std::string LoadError(const std::string& spec, int observations, int actions) {
 }
 
 TEST(Learners, AreRegisteredByNameWithWhatKindOfLearnerEachIs) {
-  EXPECT_EQ(LearnerNames(), (std::vector<std::string>{"ppo", "wfnn"}));
+  EXPECT_EQ(LearnerNames(), (std::vector<std::string>{"ppo", "wfnn", "wfnn-team"}));
+  EXPECT_TRUE(FindLearner("wfnn-team")->replays);
+  EXPECT_FALSE(FindLearner("wfnn-team")->on_policy);
   ASSERT_NE(FindLearner("ppo"), nullptr);
   EXPECT_TRUE(FindLearner("ppo")->on_policy);
   EXPECT_FALSE(FindLearner("ppo")->replays);

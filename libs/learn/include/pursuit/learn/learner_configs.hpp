@@ -11,6 +11,7 @@
 #include "pursuit/learn/ppo_config.hpp"
 #include "pursuit/learn/reward_view.hpp"
 #include "pursuit/learn/wfnn_config.hpp"
+#include "pursuit/learn/wfnn_team.hpp"
 
 namespace pursuit::learn {
 
@@ -26,6 +27,9 @@ struct LearnerConfigs {
   int min_replay = 200;      // no training before the buffer holds this many transitions
   // learner.wfnn.reward's view of the training scenario (FitLearners), empty: the env's reward.
   RewardView wfnn_reward_view;
+  // learner.team: WFNN behaviours learning side by side (seed 001 §6); each member starts from
+  // learner.wfnn. Empty unless the experiment names members.
+  WfnnTeamConfig wfnn_team;
 };
 
 // Keys the learners own at the top level of an experiment, and under its `learner` mapping.
