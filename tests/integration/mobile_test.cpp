@@ -1,6 +1,8 @@
 // The mobile robot (seed 001) through the real services over DDS: the hard-wired servo reaches
-// its targets, the traced episode's path is plotted and its camera view filmed; bad mobile scenarios are refused before
-// any episode, naming the file, line and key. Domains 226 and 227.
+// its targets, the traced episode's path is plotted and its camera view filmed; both behaviours
+// of a WFNN team learn side by side from the pooled experience, with and without sharing; bad
+// mobile scenarios are refused before any episode, naming the file, line and key. Domains 226,
+// 227, 166 and 167.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -24,6 +26,55 @@ TEST(Mobile, TheHardwiredServoReachesItsTargetsThroughTheServices) {
   // The first episode's camera view with the carpet grid and the tracked target (Fig. 1).
   ASSERT_TRUE(std::filesystem::exists(dir + "/servo.camera.avi")) << r.output;
   EXPECT_GT(std::filesystem::file_size(dir + "/servo.camera.avi"), 10000U);
+}
+
+// A short forage run of deploy/experiments/mobile-forage.yaml: 4 episodes of 15 s, evaluated on
+// 2 servo episodes after the 4th.
+nlohmann::json ForageReport(const std::string& name, const std::string& domain,
+                            const std::string& sets) {
+  const std::string dir = FreshDir(name);
+  const auto r = RunCommand(
+      Bin("pursuit") + " train " + SourceDir() + "/deploy/experiments/mobile-forage.yaml --out " +
+      dir + " --domain " + domain + " --set train.episodes=4 --set eval.episodes=2 --set " +
+      "eval.scenarios=[mobile/servo] --set eval.policies=[wfnn-team] --set " +
+      "scenarios.mobile/forage.episode_s=15 " + sets);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return ReadJson(dir + "/report.json");
+}
+
+double CounterAtEnd(const nlohmann::json& report, const std::string& name) {
+  const auto& points = report.at("eval_curve").at("points");
+  if (points.empty() || !points.back().contains("learner_counters")) return -1.0;
+  return points.back()["learner_counters"].value(name, -1.0);
+}
+
+TEST(Mobile, AWatchingServoLearnsFromTheWanderingStepsInWhichATargetWasTracked) {
+  // Seed 001 §6: "data gathered while wandering is provided to the learning to servo system".
+  const auto report = ForageReport("forage-share", "166", "--set learner.team.training_actor=wander");
+  const double steps = report.at("env_steps").get<double>();
+  EXPECT_EQ(steps, 4 * 150.0);
+  EXPECT_EQ(CounterAtEnd(report, "wander_acted"), steps) << report.dump(1);
+  EXPECT_EQ(CounterAtEnd(report, "servo_acted"), 0.0);
+  EXPECT_EQ(CounterAtEnd(report, "wander_replay_size"), steps);
+  // The servo took the steps that began with a target tracked, and only those.
+  const double viewed = CounterAtEnd(report, "servo_viewed");
+  EXPECT_GT(viewed, 0.0) << report.dump(1);
+  EXPECT_EQ(viewed + CounterAtEnd(report, "servo_not_viewed"), steps);
+  EXPECT_EQ(CounterAtEnd(report, "servo_replay_size"), viewed);
+  EXPECT_EQ(report["eval_curve"]["scenario"], "mobile/servo");
+}
+
+TEST(Mobile, WithoutSharingEachBehaviourLearnsOnlyFromTheStepsItActed) {
+  const auto report =
+      ForageReport("forage-alone", "167", "--set learner.team.share_experience=false");
+  const double steps = report.at("env_steps").get<double>();
+  const double servo = CounterAtEnd(report, "servo_acted");
+  const double wander = CounterAtEnd(report, "wander_acted");
+  EXPECT_GT(servo, 0.0) << report.dump(1);  // servoing dominated while a target was tracked
+  EXPECT_GT(wander, 0.0);
+  EXPECT_EQ(servo + wander, steps);
+  EXPECT_EQ(CounterAtEnd(report, "servo_replay_size"), servo);
+  EXPECT_EQ(CounterAtEnd(report, "wander_replay_size"), wander);
 }
 
 // `pursuit train` of an experiment whose mobile/servo scenario has `scenario_yaml` (indented

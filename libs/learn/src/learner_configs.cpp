@@ -63,8 +63,9 @@ void ApplyTeam(const core::ConfigNode& n, const learn::WfnnConfig& base, WfnnTea
     member.name = name;
     member.wfnn = base;
     member.wfnn.seed = base.seed + team.members.size();
-    ApplyWfnn(m, member.wfnn, {"acts_while"});
+    ApplyWfnn(m, member.wfnn, {"acts_while", "replay_ratio"});
     member.acts_while = m.GetString("acts_while", "");
+    member.replay_ratio = m.GetDouble("replay_ratio", member.replay_ratio, 0.0, 1000.0);
     team.members.push_back(std::move(member));
   }
   if (n.Has("members") && team.members.empty()) {

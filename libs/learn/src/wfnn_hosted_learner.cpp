@@ -108,7 +108,9 @@ class WfnnHostedLearner final : public HostedLearner {
       }
       if (learners[m]->Add(s.observation, s.action, reward, s.next_observation, terminated)) {
         std::lock_guard<std::mutex> lock(train_mutex_);
-        (deferred ? debts_[m].deferred : debts_[m].owed) += replay_ratio_;
+        const double ratio = team_.members[m].replay_ratio >= 0 ? team_.members[m].replay_ratio
+                                                                : replay_ratio_;
+        (deferred ? debts_[m].deferred : debts_[m].owed) += ratio;
         train_cv_.notify_all();
       }
     }

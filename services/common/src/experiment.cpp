@@ -155,7 +155,8 @@ void ReadTrain(const core::ConfigNode& train, Experiment& e) {
 }
 
 void ReadEval(const core::ConfigNode& eval, Experiment& e) {
-  eval.RejectUnknownKeys({"scenarios", "policies", "episodes", "repeats", "every"});
+  eval.RejectUnknownKeys({"scenarios", "policies", "episodes", "repeats", "every",
+                          "curve_scenario"});
   // Default: every scenario of the training scenario's robot.
   if (const auto* robot = robots::Robots().FindForScenario(e.train.scenario)) {
     e.eval.scenarios = robot->Scenarios();
@@ -167,6 +168,8 @@ void ReadEval(const core::ConfigNode& eval, Experiment& e) {
   e.eval.episodes = eval.GetInt("episodes", e.eval.episodes, 1, 1000000);
   e.eval.repeats = eval.GetInt("repeats", e.eval.repeats, 1, 1000);
   e.eval.every = eval.GetInt("every", e.eval.every, 0, 1000000);
+  e.eval.curve_scenario = eval.GetString("curve_scenario", e.train.scenario);
+  CheckScenarioName(eval, "curve_scenario", e.eval.curve_scenario);
   if (e.eval.every > 0 && !IsReplayingBehaviour(e.train.behaviour)) {
     eval.Problems().Add(eval.Where("every") + ": evaluating during training needs checkpoints " +
                         "mid-run, which " + ReplayingLearners() + " runs write; this run trains " +

@@ -17,9 +17,10 @@ EvalCurve::EvalCurve(transport::Participant& participant, std::string client_id,
       wall_(wall),
       stop_(stop) {}
 
-void EvalCurve::EvaluateAt(const std::string& checkpoint_path, const TrainingTally& tally) {
+void EvalCurve::EvaluateAt(const std::string& checkpoint_path, const TrainingTally& tally,
+                           const std::map<std::string, double>& learner_counters) {
   auto log = core::Logger("coordinator");
-  const std::string& scenario = experiment_.train.scenario;
+  const std::string& scenario = CurveScenario();
   const uint64_t episodes = tally.episodes_done;
   const uint64_t env_steps = tally.env_steps;
   // The pause is timed on the run's own clock from the instant the point is stamped, so the
@@ -42,18 +43,25 @@ void EvalCurve::EvaluateAt(const std::string& checkpoint_path, const TrainingTal
     log->warn("evaluation after {} episodes failed: {}", episodes, e.what());
     point["error"] = e.what();
   }
+  // As the learners' last heartbeat before the point told them (after the checkpoint, which
+  // waited for every transition published; no episode runs during the pause).
+  if (!learner_counters.empty()) point["learner_counters"] = learner_counters;
   points_.push_back(point);
   paused_s_ += wall_.Seconds() - pause_began_s;
 }
 
+const std::string& EvalCurve::CurveScenario() const {
+  return experiment_.eval.curve_scenario.empty() ? experiment_.train.scenario
+                                                 : experiment_.eval.curve_scenario;
+}
+
 nlohmann::json EvalCurve::Json() const {
   nlohmann::json curve = {{"every_episodes", experiment_.eval.every},
-                          {"scenario", experiment_.train.scenario},
+                          {"scenario", CurveScenario()},
                           {"points", points_},
                           {"paused_s", paused_s_}};
   robots::Robots()
-      .Build(experiment_.train.scenario,
-             ScenarioOverrides(experiment_, experiment_.train.scenario), "run")
+      .Build(CurveScenario(), ScenarioOverrides(experiment_, CurveScenario()), "run")
       ->DescribeEvalCurve(curve);
   return curve;
 }

@@ -17,6 +17,14 @@ double LearnerWatch::Sum(const std::string& counter) const {
   return total;
 }
 
+std::map<std::string, double> LearnerWatch::Sums() const {
+  std::map<std::string, double> sums;
+  for (const auto& s : peers_.Live("learner")) {
+    for (const auto& c : s.counters()) sums[c.name()] += c.value();
+  }
+  return sums;
+}
+
 void LearnerWatch::Start() {
   for (const auto& l : ids_) last_live_[l] = core::MonotonicSeconds();
 }

@@ -35,6 +35,9 @@ struct WfnnTeamMember {
   std::string acts_while;   // observation value that makes it act when on; "" for none
   int acts_while_index = -1;  // its index in the observation (FitLearners)
   RewardView reward_view;   // wfnn.reward's view (FitLearners); empty: the env's reward
+  // Replay updates owed per transition it takes; < 0: learner.replay_ratio. Behaviours see
+  // different amounts of experience (servoing only the tracked steps).
+  double replay_ratio = -1.0;
 };
 
 struct WfnnTeamConfig {

@@ -38,6 +38,9 @@ struct EvalSection {
   // > 0: after every this many training episodes the run pauses, checkpoints, and the evaluator
   // runs the checkpoint on the training scenario (report.json's eval_curve; wfnn runs only).
   int every = 0;
+  // The scenario those evaluations run (eval.curve_scenario; empty: the training scenario). A
+  // mobile/forage run is evaluated on mobile/servo, where servoing is measured.
+  std::string curve_scenario;
 };
 
 struct ServicesSection {

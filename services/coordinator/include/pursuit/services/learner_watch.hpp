@@ -29,6 +29,8 @@ class LearnerWatch {
   size_t Count() const { return ids_.size(); }
   // A counter summed over the learners live now.
   double Sum(const std::string& counter) const;
+  // Every counter of the learners live now, each summed over them.
+  std::map<std::string, double> Sums() const;
 
   // Every learner counts as heard now: the watch begins when the episodes do (a restore before
   // them may take long).
