@@ -61,7 +61,10 @@ TEST(Mobile, AWatchingServoLearnsFromTheWanderingStepsInWhichATargetWasTracked) 
   EXPECT_GT(viewed, 0.0) << report.dump(1);
   EXPECT_EQ(viewed + CounterAtEnd(report, "servo_not_viewed"), steps);
   EXPECT_EQ(CounterAtEnd(report, "servo_replay_size"), viewed);
+  // The evaluator loaded the team's checkpoint and ran it on the curve's scenario.
   EXPECT_EQ(report["eval_curve"]["scenario"], "mobile/servo");
+  EXPECT_TRUE(report["eval_curve"]["points"].back().contains("result")) << report.dump(1);
+  EXPECT_EQ(report["eval"]["mobile/servo"]["episodes"], 2) << report.dump(1);
 }
 
 TEST(Mobile, WithoutSharingEachBehaviourLearnsOnlyFromTheStepsItActed) {
