@@ -292,7 +292,7 @@ TEST(Resume, BadInputsAreClearErrors) {
   r = RunCommand(Bin("pursuit") + " train --resume " + tpm + " --domain 186");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("the run trains tpm, which learns nothing; resuming supports the runs "
-                          "of a learner (ppo, wfnn)"),
+                          "of a learner (ppo, wfnn, wfnn-team)"),
             std::string::npos)
       << r.output;
 

@@ -56,7 +56,7 @@ TEST(Policies, WfnnWithTheHeadsStateScalingIsRefusedOnTheSnake) {
 TEST(Policies, UnknownNamesListTheKnownPolicies) {
   const std::string e = Refusal("pid", "head/swing");
   EXPECT_NE(e.find("policy 'pid' is neither a built-in controller (known: gait-steer, hardwired, "
-                   "hardwired-servo, hardwired-wander, ppo, proportional, tpm, wfnn) nor an "
+                   "hardwired-servo, hardwired-wander, ppo, proportional, tpm, wfnn, wfnn-team) nor an "
                    "existing checkpoint file"),
             std::string::npos)
       << e;

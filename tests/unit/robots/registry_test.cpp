@@ -47,7 +47,8 @@ TEST(RobotRegistry, BuiltInRobotsOwnTheirScenarios) {
   EXPECT_EQ(r.FindForProbe("joint-position"), r.Find("head"));
   EXPECT_EQ(KnownPolicies(r),
             (std::vector<std::string>{"gait-steer", "hardwired", "hardwired-servo",
-                                      "hardwired-wander", "ppo", "proportional", "tpm", "wfnn"}));
+                                      "hardwired-wander", "ppo", "proportional", "tpm", "wfnn",
+                                      "wfnn-team"}));
 }
 
 TEST(ToyRobot, RunsEpisodesInProcessAndItsBaselineReachesTheTarget) {

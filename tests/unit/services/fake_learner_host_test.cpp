@@ -37,7 +37,7 @@ using namespace std::chrono_literals;
 class FakeLearner final : public learn::HostedLearner {
  public:
   std::string Name() const override { return "fake"; }
-  learn::LearnerSpec Spec() const override { return {2, {-1.0}, {1.0}, 0.1}; }
+  learn::LearnerSpec Spec() const override { return {2, {-1.0}, {1.0}, 0.1, {}, {}}; }
   size_t Quota() const override { return quota_; }
   learn::Matrix Act(const std::vector<learn::StepKey>& keys, const learn::Matrix& obs) override {
     EXPECT_LE(keys.size(), quota_);
@@ -158,7 +158,8 @@ TEST(LearnerHost, HostsALearnerRegisteredFromTheTestTree) {
   learn::RegisterLearner({"fake", /*on_policy=*/true, /*replays=*/true,
                           [](const learn::LearnerConfigs&) {
                             return std::make_unique<FakeLearner>();
-                          }});
+                          },
+                          {}, {}, {}});
   transport::Participant p({212, "fake-learner-test"});
   PeerDirectory peers(p);
   LearnerOptions options;
