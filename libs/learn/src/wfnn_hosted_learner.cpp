@@ -111,6 +111,7 @@ class WfnnHostedLearner final : public HostedLearner {
         const double ratio = team_.members[m].replay_ratio >= 0 ? team_.members[m].replay_ratio
                                                                 : replay_ratio_;
         (deferred ? debts_[m].deferred : debts_[m].owed) += ratio;
+        debts_[m].sync = deferred;
         train_cv_.notify_all();
       }
     }
@@ -160,6 +161,17 @@ class WfnnHostedLearner final : public HostedLearner {
       const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(600);
       while (!stopping() && CanTrainAny() && std::chrono::steady_clock::now() < until) {
         train_cv_.wait_for(lock, std::chrono::milliseconds(100));
+      }
+      // A debt left unpaid because the buffer is still below min_replay stays due at the next
+      // checkpoint in a train.sync_replay run. Owed now, it would fall due the moment the next
+      // batch's experience fills the buffer, and be paid while that experience is still arriving:
+      // a replay sample would depend on timing, and the run would not repeat.
+      const auto learners = Current();
+      for (size_t m = 0; m < debts_.size(); ++m) {
+        if (debts_[m].sync && static_cast<int>(learners[m]->ReplaySize()) < min_replay_) {
+          debts_[m].deferred += debts_[m].owed;
+          debts_[m].owed = 0.0;
+        }
       }
     }
     const auto learners = Current();
@@ -237,6 +249,7 @@ class WfnnHostedLearner final : public HostedLearner {
   struct Debt {
     double owed = 0.0;      // replay updates owed; guarded by train_mutex_
     double deferred = 0.0;  // owed for sync_replay experience, due at the next Checkpoint
+    bool sync = false;      // the last transition taken was of a sync_replay batch
   };
 
   std::vector<std::shared_ptr<WfnnLearner>> Current() const {
