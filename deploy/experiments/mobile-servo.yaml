@@ -2,13 +2,16 @@
 # targets placed anywhere in view (some nearer than the goal position), then is evaluated with
 # learning off beside the hard-wired servo (calibrated camera model + PD), with the camera aligned.
 # The servo state is Table 2's: x, y, dx, dy, t, r (learner.wfnn.inputs picks them out of the
-# robot's shared 44-value observation).
+# robot's shared 44-value observation); its reward and termination are read from that
+# observation by the servo view (learner.wfnn.reward: servo). The settings are the best found
+# (run L of docs/results/mobile.md): seed 1 is adequate (success 1.0) after 60 episodes and ends
+# at 0.65; it does not hold, and seeds 2 and 3 learn little.
 name: mobile-servo
 seed: 1
 train:
   scenario: mobile/servo
   behaviour: wfnn
-  episodes: 60            # 60 x up to 120 steps (12 s each at 10 Hz)
+  episodes: 100           # 100 x up to 120 steps (12 s each at 10 Hz)
   episodes_per_batch: 4
   sync_replay: true
 eval:
@@ -16,13 +19,13 @@ eval:
   policies: [wfnn, hardwired-servo]
   episodes: 20
   repeats: 1
-  every: 12
+  every: 20
 services:
   simulators: 2
   slots: 2
 learner:
   replay_ratio: 100
   min_replay: 200
-  wfnn: {wires: 9, hidden: 30, learning_rate: 0.003, gamma: 0.9, smoothing: 0.01,
+  wfnn: {wires: 9, hidden: 30, learning_rate: 0.0001, gamma: 0.8, smoothing: 0.01,
          update: advantage, advantage_k_per_second: 3.0, exploration_std: 0.3,
-         inputs: [x, y, dx, dy, t, r]}
+         target_sync_every: 1000, reward: servo, inputs: [x, y, dx, dy, t, r]}
