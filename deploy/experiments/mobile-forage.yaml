@@ -32,9 +32,9 @@ learner:
   team:
     share_experience: true
     members:
-      # Table 2, with mobile-servo.yaml's settings (run H of docs/results/mobile.md).
+      # Table 2, with mobile-servo.yaml's settings (run L of docs/results/mobile.md).
       servo: {acts_while: tracking, reward: servo, inputs: [x, y, dx, dy, t, r], replay_ratio: 100,
-              gamma: 0.8, learning_rate: 0.0003, target_sync_every: 1000}
+              gamma: 0.8, learning_rate: 0.0001, target_sync_every: 1000}
       # Table 1, with mobile-wander.yaml's settings.
       wander:
         reward: wander

@@ -55,22 +55,13 @@ class WfnnHostedLearner final : public HostedLearner {
     const auto learners = Current();
     if (learners.empty()) throw std::runtime_error("wfnn-team: learner.team names no members");
     if (learners.size() == 1) return learners[0]->Act(observations, NoiseKeys(keys, {}));
-    std::vector<std::vector<Eigen::Index>> rows_of(learners.size());
-    for (Eigen::Index r = 0; r < observations.rows(); ++r) {
-      rows_of[Actor(observations.row(r).transpose())].push_back(r);
-    }
+    const auto rows_of = RowsByMember(team_.members, observations, training_actor_);
     Matrix actions(observations.rows(), learners[0]->ActionSize());
     for (size_t m = 0; m < learners.size(); ++m) {
       if (rows_of[m].empty()) continue;
       acted_[m] += rows_of[m].size();
-      Matrix part(static_cast<Eigen::Index>(rows_of[m].size()), observations.cols());
-      for (size_t i = 0; i < rows_of[m].size(); ++i) {
-        part.row(static_cast<Eigen::Index>(i)) = observations.row(rows_of[m][i]);
-      }
-      const Matrix answered = learners[m]->Act(part, NoiseKeys(keys, rows_of[m]));
-      for (size_t i = 0; i < rows_of[m].size(); ++i) {
-        actions.row(rows_of[m][i]) = answered.row(static_cast<Eigen::Index>(i));
-      }
+      ScatterRows(learners[m]->Act(GatherRows(observations, rows_of[m]), NoiseKeys(keys, rows_of[m])),
+                  rows_of[m], actions);
     }
     return actions;
   }

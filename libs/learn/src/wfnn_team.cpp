@@ -24,6 +24,27 @@ size_t ActingMember(const std::vector<WfnnTeamMember>& members,
   return fallback;
 }
 
+std::vector<std::vector<Eigen::Index>> RowsByMember(const std::vector<WfnnTeamMember>& members,
+                                                    const Matrix& observations, int only) {
+  std::vector<std::vector<Eigen::Index>> rows_of(members.size());
+  for (Eigen::Index r = 0; r < observations.rows(); ++r) {
+    const size_t m = only >= 0 ? static_cast<size_t>(only)
+                               : ActingMember(members, observations.row(r).transpose());
+    rows_of[m].push_back(r);
+  }
+  return rows_of;
+}
+
+Matrix GatherRows(const Matrix& m, const std::vector<Eigen::Index>& rows) {
+  Matrix part(static_cast<Eigen::Index>(rows.size()), m.cols());
+  for (size_t i = 0; i < rows.size(); ++i) part.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]);
+  return part;
+}
+
+void ScatterRows(const Matrix& part, const std::vector<Eigen::Index>& rows, Matrix& into) {
+  for (size_t i = 0; i < rows.size(); ++i) into.row(rows[i]) = part.row(static_cast<Eigen::Index>(i));
+}
+
 std::string SerializeWfnnTeam(const std::vector<WfnnTeamMember>& members,
                               const std::vector<std::shared_ptr<WfnnLearner>>& learners) {
   codec::ByteWriter w;
@@ -111,20 +132,10 @@ void WfnnTeamPolicy::SetExploration(bool on) {
 
 Matrix WfnnTeamPolicy::Act(const Matrix& observations) {
   Matrix actions(observations.rows(), ActionSize());
-  std::vector<std::vector<Eigen::Index>> rows_of(members_.size());
-  for (Eigen::Index r = 0; r < observations.rows(); ++r) {
-    rows_of[ActingMember(members_, observations.row(r).transpose())].push_back(r);
-  }
+  const auto rows_of = RowsByMember(members_, observations);
   for (size_t m = 0; m < members_.size(); ++m) {
     if (rows_of[m].empty()) continue;
-    Matrix part(static_cast<Eigen::Index>(rows_of[m].size()), observations.cols());
-    for (size_t i = 0; i < rows_of[m].size(); ++i) {
-      part.row(static_cast<Eigen::Index>(i)) = observations.row(rows_of[m][i]);
-    }
-    const Matrix answered = learners_[m]->Act(part);
-    for (size_t i = 0; i < rows_of[m].size(); ++i) {
-      actions.row(rows_of[m][i]) = answered.row(static_cast<Eigen::Index>(i));
-    }
+    ScatterRows(learners_[m]->Act(GatherRows(observations, rows_of[m])), rows_of[m], actions);
   }
   return actions;
 }

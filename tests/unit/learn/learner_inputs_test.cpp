@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pursuit/core/config_node.hpp"
+#include "counter_of.hpp"
 #include "pursuit/learn/hosted_learner.hpp"
 #include "pursuit/learn/learner_configs.hpp"
 #include "pursuit/learn/learners.hpp"
@@ -75,13 +76,6 @@ LearnerSpec ViewSpec() {
     return ViewedStep{next[1], terminated || next[1] < -5.0};
   };
   return spec;
-}
-
-double CounterOf(const HostedLearner& l, const std::string& name) {
-  for (const auto& [k, v] : l.Counters()) {
-    if (k == name) return v;
-  }
-  return -1.0;
 }
 
 ExperienceStep Step(double mine, double pay) {

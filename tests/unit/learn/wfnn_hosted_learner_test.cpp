@@ -8,19 +8,13 @@
 #include <string>
 #include <thread>
 
+#include "counter_of.hpp"
 #include "pursuit/learn/hosted_learner.hpp"
 #include "pursuit/learn/learner_configs.hpp"
 #include "pursuit/learn/learners.hpp"
 
 namespace pursuit::learn {
 namespace {
-
-double CounterOf(const HostedLearner& l, const std::string& name) {
-  for (const auto& [k, v] : l.Counters()) {
-    if (k == name) return v;
-  }
-  return -1.0;
-}
 
 ExperienceStep Step(uint32_t i) {
   ExperienceStep s;

@@ -13,6 +13,7 @@
 #include "pursuit/core/config_node.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/learn/checkpoint_codec.hpp"
+#include "counter_of.hpp"
 #include "pursuit/learn/hosted_learner.hpp"
 #include "pursuit/learn/learner_configs.hpp"
 #include "pursuit/learn/learners.hpp"
@@ -63,13 +64,6 @@ std::string Problems(const std::string& yaml) {
   } catch (const std::exception& e) {
     return e.what();
   }
-}
-
-double CounterOf(const HostedLearner& l, const std::string& name) {
-  for (const auto& [k, v] : l.Counters()) {
-    if (k == name) return v;
-  }
-  return -1.0;
 }
 
 ExperienceStep Step(double seen, uint32_t step) {

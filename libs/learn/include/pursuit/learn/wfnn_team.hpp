@@ -55,6 +55,14 @@ struct WfnnTeamConfig {
 size_t ActingMember(const std::vector<WfnnTeamMember>& members,
                     const Eigen::Ref<const Eigen::VectorXd>& observation);
 
+// The rows of `observations` each member answers: by ActingMember, or all of them by member
+// `only` when it is >= 0 (learner.team.training_actor).
+std::vector<std::vector<Eigen::Index>> RowsByMember(const std::vector<WfnnTeamMember>& members,
+                                                    const Matrix& observations, int only = -1);
+// `rows` of `m`, in that order, and back.
+Matrix GatherRows(const Matrix& m, const std::vector<Eigen::Index>& rows);
+void ScatterRows(const Matrix& part, const std::vector<Eigen::Index>& rows, Matrix& into);
+
 // Serialises members' learners (one per member, in order) as a team checkpoint.
 std::string SerializeWfnnTeam(const std::vector<WfnnTeamMember>& members,
                               const std::vector<std::shared_ptr<WfnnLearner>>& learners);
