@@ -1,10 +1,14 @@
 #include "pursuit/services/eval_curve.hpp"
 
+#include <chrono>
+#include <thread>
+
 #include "pursuit/core/logging.hpp"
 #include "pursuit/core/seeding.hpp"
 #include "pursuit/robots/registry.hpp"
 #include "pursuit/services/coordinator.hpp"
 #include "pursuit/services/report.hpp"
+#include "pursuit/transport/qos.hpp"
 
 namespace pursuit::services {
 
@@ -18,7 +22,7 @@ EvalCurve::EvalCurve(transport::Participant& participant, std::string client_id,
       stop_(stop) {}
 
 void EvalCurve::EvaluateAt(const std::string& checkpoint_path, const TrainingTally& tally,
-                           const std::map<std::string, double>& learner_counters) {
+                           const Counters& learner_counters) {
   auto log = core::Logger("coordinator");
   const std::string& scenario = CurveScenario();
   const uint64_t episodes = tally.episodes_done;
@@ -43,9 +47,14 @@ void EvalCurve::EvaluateAt(const std::string& checkpoint_path, const TrainingTal
     log->warn("evaluation after {} episodes failed: {}", episodes, e.what());
     point["error"] = e.what();
   }
-  // As the learners' last heartbeat before the point told them (after the checkpoint, which
-  // waited for every transition published; no episode runs during the pause).
-  if (!learner_counters.empty()) point["learner_counters"] = learner_counters;
+  // Nothing changes them during the pause (no episode runs; the checkpoint waited for every
+  // transition published), but the heartbeat that reports them may be older than the
+  // checkpoint: two heartbeat periods after it, one sent after it has come.
+  if (learner_counters) {
+    const double wait_s = 2.5 * transport::kHeartbeatPeriodS - (wall_.Seconds() - pause_began_s);
+    if (wait_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
+    point["learner_counters"] = learner_counters();
+  }
   points_.push_back(point);
   paused_s_ += wall_.Seconds() - pause_began_s;
 }

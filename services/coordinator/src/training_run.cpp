@@ -195,7 +195,7 @@ void TrainingRun::BetweenParts(uint64_t done_before_part) {
     if (evaluate) {
       const std::string checkpoint = WriteCheckpoint(15.0).path();  // it pays the debt too
       EnterPhase("periodic evaluation");
-      eval_curve_.EvaluateAt(checkpoint, tally_, watch_.Sums());
+      eval_curve_.EvaluateAt(checkpoint, tally_, [this] { return watch_.Sums(); });
       EnterPhase("training");
     } else if (sync_replay_) {
       checkpoints_->Barrier();  // the learner pays its debt; the next batch acts after it
@@ -359,7 +359,7 @@ std::string TrainingRun::FinalCheckpoint(ReportBuilder& report) {
     report.AddCheckpointError(e.what());
   }
   if (eval_every_ > 0 && !checkpoint.empty() && !stop_) {
-    eval_curve_.EvaluateAt(checkpoint, tally_, watch_.Sums());
+    eval_curve_.EvaluateAt(checkpoint, tally_, [this] { return watch_.Sums(); });
   }
   // train_s ends when the debt is paid.
   report.SetTrainS(tally_.train_s_before + wall_.Seconds() - eval_curve_.PausedS());

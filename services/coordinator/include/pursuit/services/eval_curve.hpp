@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -25,12 +26,13 @@ class EvalCurve {
             const Experiment& experiment, const core::Stopwatch& wall,
             const std::atomic<bool>& stop);
 
+  using Counters = std::function<std::map<std::string, double>()>;
   // Evaluates `checkpoint_path` on eval.curve_scenario at the point `tally` has reached, and
-  // records the learners' counters then (`learner_counters`: what each behaviour of a WFNN team
-  // has learned from, say). A failed evaluation is logged and recorded in its point; the run goes
-  // on.
+  // records the learners' counters then (`learner_counters`, read once a heartbeat sent after
+  // the checkpoint has come: what each behaviour of a WFNN team has learned from, say). A failed
+  // evaluation is logged and recorded in its point; the run goes on.
   void EvaluateAt(const std::string& checkpoint_path, const TrainingTally& tally,
-                  const std::map<std::string, double>& learner_counters = {});
+                  const Counters& learner_counters = {});
   double PausedS() const { return paused_s_; }
   // report.json's eval_curve: the points, with what the training scenario's robot reads from
   // them (the head: the first point that pursues with lag within one control period).
