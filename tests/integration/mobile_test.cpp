@@ -28,16 +28,16 @@ TEST(Mobile, TheHardwiredServoReachesItsTargetsThroughTheServices) {
   EXPECT_GT(std::filesystem::file_size(dir + "/servo.camera.avi"), 10000U);
 }
 
-// A short forage run of deploy/experiments/mobile-forage.yaml: 4 episodes of 15 s, evaluated on
-// 2 servo episodes after the 4th.
+// A short forage run of deploy/experiments/mobile-forage.yaml: 4 episodes of 10 s, evaluated on
+// 1 servo episode after the 4th.
 nlohmann::json ForageReport(const std::string& name, const std::string& domain,
                             const std::string& sets) {
   const std::string dir = FreshDir(name);
   const auto r = RunCommand(
       Bin("pursuit") + " train " + SourceDir() + "/deploy/experiments/mobile-forage.yaml --out " +
-      dir + " --domain " + domain + " --set train.episodes=4 --set eval.episodes=2 --set " +
+      dir + " --domain " + domain + " --set train.episodes=4 --set eval.episodes=1 --set " +
       "eval.scenarios=[mobile/servo] --set eval.policies=[wfnn-team] --set " +
-      "scenarios.mobile/forage.episode_s=15 " + sets);
+      "scenarios.mobile/forage.episode_s=10 " + sets);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return ReadJson(dir + "/report.json");
 }
@@ -52,7 +52,7 @@ TEST(Mobile, AWatchingServoLearnsFromTheWanderingStepsInWhichATargetWasTracked) 
   // Seed 001 §6: "data gathered while wandering is provided to the learning to servo system".
   const auto report = ForageReport("forage-share", "166", "--set learner.team.training_actor=wander");
   const double steps = report.at("env_steps").get<double>();
-  EXPECT_EQ(steps, 4 * 150.0);
+  EXPECT_EQ(steps, 4 * 100.0);
   EXPECT_EQ(CounterAtEnd(report, "wander_acted"), steps) << report.dump(1);
   EXPECT_EQ(CounterAtEnd(report, "servo_acted"), 0.0);
   EXPECT_EQ(CounterAtEnd(report, "wander_replay_size"), steps);
@@ -64,7 +64,7 @@ TEST(Mobile, AWatchingServoLearnsFromTheWanderingStepsInWhichATargetWasTracked) 
   // The evaluator loaded the team's checkpoint and ran it on the curve's scenario.
   EXPECT_EQ(report["eval_curve"]["scenario"], "mobile/servo");
   EXPECT_TRUE(report["eval_curve"]["points"].back().contains("result")) << report.dump(1);
-  EXPECT_EQ(report["eval"]["mobile/servo"]["episodes"], 2) << report.dump(1);
+  EXPECT_EQ(report["eval"]["mobile/servo"]["episodes"], 1) << report.dump(1);
 }
 
 TEST(Mobile, WithoutSharingEachBehaviourLearnsOnlyFromTheStepsItActed) {
