@@ -36,10 +36,7 @@ class WfnnHostedLearner final : public HostedLearner {
       learners_.push_back(std::make_shared<WfnnLearner>(team_.members[m].wfnn));
       if (team_.members[m].name == team_.training_actor) training_actor_ = static_cast<int>(m);
     }
-    viewed_ = std::make_unique<std::atomic<uint64_t>[]>(team_.members.size());
-    not_viewed_ = std::make_unique<std::atomic<uint64_t>[]>(team_.members.size());
-    acted_ = std::make_unique<std::atomic<uint64_t>[]>(team_.members.size());
-    updates_ = std::make_unique<std::atomic<uint64_t>[]>(team_.members.size());
+    counts_ = std::make_unique<MemberCounts[]>(team_.members.size());
   }
 
   std::string Name() const override {
@@ -54,12 +51,15 @@ class WfnnHostedLearner final : public HostedLearner {
   Matrix Act(const std::vector<StepKey>& keys, const Matrix& observations) override {
     const auto learners = Current();
     if (learners.empty()) throw std::runtime_error("wfnn-team: learner.team names no members");
-    if (learners.size() == 1) return learners[0]->Act(observations, NoiseKeys(keys, {}));
+    if (learners.size() == 1) {  // every row is the one member's: no split, no copy
+      counts_[0].acted += static_cast<uint64_t>(observations.rows());
+      return learners[0]->Act(observations, NoiseKeys(keys, {}));
+    }
     const auto rows_of = RowsByMember(team_.members, observations, training_actor_);
     Matrix actions(observations.rows(), learners[0]->ActionSize());
     for (size_t m = 0; m < learners.size(); ++m) {
       if (rows_of[m].empty()) continue;
-      acted_[m] += rows_of[m].size();
+      counts_[m].acted += rows_of[m].size();
       ScatterRows(learners[m]->Act(GatherRows(observations, rows_of[m]), NoiseKeys(keys, rows_of[m])),
                   rows_of[m], actions);
     }
@@ -80,20 +80,21 @@ class WfnnHostedLearner final : public HostedLearner {
     }
     // Without sharing, a member learns only from the steps it acted (this learner's, and by
     // the arbitration, its own).
-    const bool ours = s.behaviour == Name();
-    const size_t actor = Actor(s.observation);
+    const bool own_steps_only = !team_.share_experience && !plain_;
+    if (own_steps_only && s.behaviour != Name()) return false;
+    const size_t actor = own_steps_only ? Actor(s.observation) : 0;
     for (size_t m = 0; m < learners.size(); ++m) {
-      if (!team_.share_experience && !plain_ && (!ours || actor != m)) continue;
+      if (own_steps_only && actor != m) continue;
       double reward = s.reward;
       bool terminated = s.terminated;
       if (const RewardView& view = team_.members[m].reward_view) {
         // The member's own reward and termination (learner.wfnn.reward).
         const auto viewed = view(s.observation, s.action, s.next_observation, s.terminated);
         if (!viewed) {
-          ++not_viewed_[m];
+          ++counts_[m].not_viewed;
           continue;
         }
-        ++viewed_[m];
+        ++counts_[m].viewed;
         reward = viewed->reward;
         terminated = viewed->terminated;
       }
@@ -131,7 +132,7 @@ class WfnnHostedLearner final : public HostedLearner {
       n = static_cast<int>(std::min<double>(kChunk, debts_[m].owed));
     }
     const auto stats = learner->TrainSteps(n);
-    updates_[m] += static_cast<uint64_t>(stats.updates);
+    counts_[m].updates += static_cast<uint64_t>(stats.updates);
     std::lock_guard<std::mutex> lock(train_mutex_);
     debts_[m].owed = std::max(0.0, debts_[m].owed - n);  // a restore may have cleared the debt
     train_cv_.notify_all();
@@ -157,9 +158,9 @@ class WfnnHostedLearner final : public HostedLearner {
       // checkpoint in a train.sync_replay run. Owed now, it would fall due the moment the next
       // batch's experience fills the buffer, and be paid while that experience is still arriving:
       // a replay sample would depend on timing, and the run would not repeat.
-      const auto learners = Current();
+      const auto waited = Current();
       for (size_t m = 0; m < debts_.size(); ++m) {
-        if (debts_[m].sync && static_cast<int>(learners[m]->ReplaySize()) < min_replay_) {
+        if (debts_[m].sync && static_cast<int>(waited[m]->ReplaySize()) < min_replay_) {
           debts_[m].deferred += debts_[m].owed;
           debts_[m].owed = 0.0;
         }
@@ -210,7 +211,7 @@ class WfnnHostedLearner final : public HostedLearner {
     learners_ = restored;
     for (size_t m = 0; m < restored.size(); ++m) {
       debts_[m] = {};
-      updates_[m] = restored[m]->UpdateCount();
+      counts_[m].updates = restored[m]->UpdateCount();
       state.updates += restored[m]->UpdateCount();
       state.transitions += restored[m]->ReplaySize();
       state.version += restored[m]->Version();
@@ -224,14 +225,14 @@ class WfnnHostedLearner final : public HostedLearner {
     for (size_t m = 0; m < learners.size(); ++m) {
       // The plain learner's counters keep their names; a team's carry the member's.
       const std::string p = plain_ ? "" : team_.members[m].name + "_";
-      counters.push_back({p + "replay_updates", static_cast<double>(updates_[m].load())});
+      counters.push_back({p + "replay_updates", static_cast<double>(counts_[m].updates.load())});
       counters.push_back({p + "replay_size", static_cast<double>(learners[m]->ReplaySize())});
       counters.push_back({p + "policy_version", static_cast<double>(learners[m]->Version())});
       if (team_.members[m].reward_view) {
-        counters.push_back({p + "not_viewed", static_cast<double>(not_viewed_[m].load())});
-        if (!plain_) counters.push_back({p + "viewed", static_cast<double>(viewed_[m].load())});
+        counters.push_back({p + "not_viewed", static_cast<double>(counts_[m].not_viewed.load())});
+        if (!plain_) counters.push_back({p + "viewed", static_cast<double>(counts_[m].viewed.load())});
       }
-      if (!plain_) counters.push_back({p + "acted", static_cast<double>(acted_[m].load())});
+      if (!plain_) counters.push_back({p + "acted", static_cast<double>(counts_[m].acted.load())});
     }
     return counters;
   }
@@ -297,10 +298,13 @@ class WfnnHostedLearner final : public HostedLearner {
   int training_actor_ = -1;  // the member acting every row in training; -1: arbitrate
   const double replay_ratio_;
   const int min_replay_;
-  std::unique_ptr<std::atomic<uint64_t>[]> viewed_;      // transitions each view took
-  std::unique_ptr<std::atomic<uint64_t>[]> not_viewed_;  // and did not take
-  std::unique_ptr<std::atomic<uint64_t>[]> acted_;       // rows each member answered
-  std::unique_ptr<std::atomic<uint64_t>[]> updates_;
+  struct MemberCounts {
+    std::atomic<uint64_t> viewed{0};      // transitions its view took
+    std::atomic<uint64_t> not_viewed{0};  // and did not take
+    std::atomic<uint64_t> acted{0};       // rows it answered
+    std::atomic<uint64_t> updates{0};     // replay updates (read without the learner's lock)
+  };
+  std::unique_ptr<MemberCounts[]> counts_;  // one per member
   // One per member, shared by every env. Replaced only by a restore (under both locks); read
   // them through Current().
   std::vector<std::shared_ptr<WfnnLearner>> learners_;

@@ -143,6 +143,16 @@ TEST(WfnnTeam, ATrainingActorActsEveryRowAndTheOthersWatch) {
   EXPECT_EQ(CounterOf(*team, "chaser_replay_size"), 1.0);
 }
 
+TEST(WfnnTeam, ATeamOfOneCountsTheRowsItActed) {
+  LearnerConfigs configs =
+      Read("learner:\n  team:\n    members:\n      roamer: {inputs: [floor], reward: roam}\n");
+  auto team = Fitted(configs);
+  Matrix rows(3, 3);
+  rows << 1.0, 0.3, 0.5, 0.0, 0.3, 0.5, 0.0, 0.1, 0.2;
+  team->Act({{1, 0, 0}, {2, 0, 0}, {3, 0, 0}}, rows);
+  EXPECT_EQ(CounterOf(*team, "roamer_acted"), 3.0);
+}
+
 TEST(WfnnTeam, ACheckpointLoadsAsATeamThatArbitratesAsTheHostedOneDid) {
   LearnerConfigs configs = Read(kTeam);
   auto team = Fitted(configs);
