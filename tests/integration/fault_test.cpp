@@ -1,6 +1,6 @@
 // Faults while training (issue: training that survives): a simulator killed with SIGKILL or
 // hung with SIGSTOP in the middle of a run, and reproducibility of episodes however many
-// simulators run them. Domains 146-148 and 190.
+// simulators run them; a simulator alive but never heard from. Domains 146-149 and 190.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -127,6 +127,52 @@ TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
   // runs); the exact counts above show that none was taken.
   std::printf("late samples of old attempts dropped: %d\n", t["late_samples_dropped"].get<int>());
   EXPECT_EQ(t["version_regressions"], 0);
+}
+
+// A simulator can be alive and still never deliver a sample: here no perception serves its
+// frames (perception's --simulators names the other one). Its attempts expire without a sample,
+// it is benched, and the run completes on the other simulator with every transition counted once.
+TEST(Faults, ASimulatorNeverHeardFromIsBenchedAndTheRunCompletesOnTheOther) {
+  const std::string out = FreshDir("fault-unserved");
+  const std::string logs = out + "-logs";
+  std::filesystem::create_directories(logs);
+  std::vector<ChildProcess> services;
+  for (const char* id : {"simulator-served", "simulator-unserved"}) {
+    services.emplace_back(std::vector<std::string>{Bin("pursuit-simulator"), "--domain", "149",
+                                                   "--slots", "2", "--id", id},
+                          logs + "/" + id + ".log");
+  }
+  services.emplace_back(std::vector<std::string>{Bin("pursuit-perception"), "--domain", "149",
+                                                 "--simulators", "simulator-served"},
+                        logs + "/perception.log");
+  services.emplace_back(std::vector<std::string>{Bin("pursuit-learner"), "--domain", "149"},
+                        logs + "/learner.log");
+  const std::string train_log = out + "-train.log";
+  std::filesystem::remove(train_log);
+  ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "149", "--out",
+                      out, "--set", "train.episodes=16", "--set", "eval.scenarios=[]", "--set",
+                      "services.lease_s=1.5", "--set", "scenarios.head/swing.episode_s=60"},
+                     train_log);
+  const auto rc = train.Wait(240.0);
+  ASSERT_TRUE(rc.has_value()) << "the run did not end\n" << ReadText(train_log);
+  ASSERT_EQ(*rc, 0) << ReadText(train_log);
+  const auto report = ReadJson(out + "/report.json");
+  const auto& t = report["transitions"];
+  EXPECT_EQ(report["episodes"], 16);
+  // 16 episodes of 60 s: the other simulator is still busy when the silent one's second round
+  // of 1.5 s leases ends.
+  EXPECT_EQ(report["env_steps"], 16 * 900);
+  EXPECT_EQ(t["published"], report["env_steps"]);
+  EXPECT_EQ(t["received_by_learners"], report["env_steps"]);
+  EXPECT_EQ(t["duplicates_at_learners"], 0);
+  EXPECT_GE(t["retried_attempts"], 4);  // two silent rounds on both of its slots
+  EXPECT_GE(t["benched_simulators"], 1);
+  const std::string log = ReadText(train_log);
+  EXPECT_NE(log.find("simulator simulator-unserved is alive but its last attempts gave no sample"),
+            std::string::npos)
+      << log;
+  std::printf("%d attempts re-run, the silent simulator benched %d time(s)\n",
+              t["retried_attempts"].get<int>(), t["benched_simulators"].get<int>());
 }
 
 nlohmann::json RewardsOfRun(const std::string& name, const std::string& domain, int simulators) {

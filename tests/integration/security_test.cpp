@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "pursuit/msg/controlPubSubTypes.h"
@@ -78,11 +79,18 @@ double StepsPerSecond(const nlohmann::json& report) {
 
 TEST(Security, ASecureRunCompletesWithEveryTransitionCountedOnce) {
   const std::string out = FreshDir("security-run");
-  const auto train = RunCommand(ShellCommand(Secure({Bin("pursuit"), "train", kExperiment, "--domain",
-                                              "176", "--out", out, "--set", "train.episodes=8",
-                                              "--set", "eval.scenarios=[head/static]", "--set",
-                                              "eval.episodes=2"})));
-  ASSERT_EQ(train.exit_code, 0) << train.output;
+  const std::string train_log = out + "-train.log";
+  std::filesystem::remove(train_log);
+  ChildProcess train(Secure({Bin("pursuit"), "train", kExperiment, "--domain", "176", "--out", out,
+                             "--set", "train.episodes=8", "--set", "eval.scenarios=[head/static]",
+                             "--set", "eval.episodes=2"}),
+                     train_log);
+  // Alone it takes 6 s, 40 s under the sanitizers beside other tests: a run still going after
+  // 200 s has stalled, and its logs say where.
+  const std::optional<int> rc = train.Wait(200.0);
+  ASSERT_TRUE(rc.has_value()) << "the secure run did not end in 200 s\n"
+                              << ReadText(train_log) << ServiceLogs(out + "/logs");
+  ASSERT_EQ(*rc, 0) << ReadText(train_log);
   const auto report = ReadJson(out + "/report.json");
   const auto& t = report["transitions"];
   EXPECT_EQ(report["episodes"], 8);

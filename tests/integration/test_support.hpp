@@ -106,6 +106,18 @@ inline std::string ReadText(const std::string& path) {
   return s.str();
 }
 
+// Every .log file in `dir` under a header naming it, for a failure message that shows where a
+// run of real services stalled.
+inline std::string ServiceLogs(const std::string& dir) {
+  std::string all;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (entry.path().extension() != ".log") continue;
+    all += "== " + entry.path().string() + "\n" + ReadText(entry.path().string());
+  }
+  return all;
+}
+
 inline std::string FreshDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("pursuit-test-" + name);
   std::filesystem::remove_all(dir);

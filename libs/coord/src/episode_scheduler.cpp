@@ -23,6 +23,7 @@ std::vector<Assignment> EpisodeScheduler::RemoveSimulator(const std::string& sim
     it = slots_.erase(it);
   }
   slot_count_.erase(simulator_id);
+  silence_.erase(simulator_id);  // one that comes back has announced itself anew
   return lost;
 }
 
@@ -37,7 +38,7 @@ std::vector<Assignment> EpisodeScheduler::Assign(double now_s) {
   std::vector<Assignment> out;
   for (const auto& [env_id, slot] : slots_) {
     if (queue_.empty()) break;
-    if (running_.count(env_id) != 0) continue;
+    if (running_.count(env_id) != 0 || !Usable(slot.simulator_id, now_s)) continue;
     auto [spec, attempt] = std::move(queue_.front());
     queue_.pop_front();
     Assignment a{env_id, slot.simulator_id, slot.slot, std::move(spec), attempt};
@@ -53,6 +54,8 @@ void EpisodeScheduler::Touch(uint32_t env_id, const EpisodeKey& key, double now_
   const Assignment& a = it->second.assignment;
   if (a.spec.episode_id == key.episode_id && a.attempt == key.attempt) {
     it->second.deadline_s = now_s + lease_s_;
+    it->second.heard = true;
+    silence_.erase(a.simulator_id);
   }
 }
 
@@ -67,6 +70,7 @@ std::vector<Assignment> EpisodeScheduler::ExpireLeases(double now_s) {
   std::vector<Assignment> expired;
   for (auto it = running_.begin(); it != running_.end();) {
     if (it->second.deadline_s < now_s) {
+      if (!it->second.heard) Strike(it->second.assignment.simulator_id, now_s);
       expired.push_back(it->second.assignment);
       Requeue(it->second.assignment);
       it = running_.erase(it);
@@ -75,6 +79,35 @@ std::vector<Assignment> EpisodeScheduler::ExpireLeases(double now_s) {
     }
   }
   return expired;
+}
+
+void EpisodeScheduler::Strike(const std::string& simulator_id, double now_s) {
+  Silence& s = silence_[simulator_id];
+  ++s.strikes;
+  if (s.strikes >= 2 * slot_count_[simulator_id] && s.benched_until_s <= now_s) {
+    s.benched_until_s = now_s + kBenchLeases * lease_s_;
+    newly_benched_.push_back(simulator_id);
+  }
+}
+
+bool EpisodeScheduler::Benched(const std::string& simulator_id, double now_s) const {
+  auto it = silence_.find(simulator_id);
+  return it != silence_.end() && it->second.benched_until_s > now_s;
+}
+
+bool EpisodeScheduler::Usable(const std::string& simulator_id, double now_s) const {
+  if (!Benched(simulator_id, now_s)) return true;
+  // Benched, but worth trying while every simulator is (a perception down silences them all).
+  for (const auto& [other, count] : slot_count_) {
+    if (count > 0 && !Benched(other, now_s)) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> EpisodeScheduler::TakeBenched() {
+  std::vector<std::string> out;
+  out.swap(newly_benched_);
+  return out;
 }
 
 }  // namespace pursuit::coord

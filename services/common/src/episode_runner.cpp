@@ -231,6 +231,13 @@ void EpisodeRunner::Schedule(RunState& state, double now) {
     state.Close(key);
     ++counters_.retried;
   }
+  for (const auto& simulator : state.scheduler.TakeBenched()) {
+    core::Logger("runner")->warn(
+        "simulator {} is alive but its last attempts gave no sample: it takes no episode for "
+        "{:.0f} s while another simulator can (is its data path to perception matched?)",
+        simulator, coord::EpisodeScheduler::kBenchLeases * options_.lease_s);
+    ++counters_.benched;
+  }
 }
 
 std::pair<int, int> EpisodeRunner::SizesOf(const coord::EpisodeSpec& spec) {

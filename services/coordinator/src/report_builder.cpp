@@ -56,6 +56,7 @@ nlohmann::json ReportBuilder::TransitionsJson(const TrainingTally& tally, uint64
       {"committed_episodes", tally.committed_before + counters.committed},
       {"failed_episodes", tally.failed_ids.size()},
       {"retried_attempts", counters.retried},
+      {"benched_simulators", counters.benched},
       {"duplicates_dropped", counters.duplicates},
       {"late_samples_dropped", counters.stale},
       {"refused_rows", counters.refused},

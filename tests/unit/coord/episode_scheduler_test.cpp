@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 namespace pursuit::coord {
 namespace {
 
@@ -57,6 +60,91 @@ TEST(EpisodeScheduler, RemovedSimulatorsEpisodesMoveElsewhere) {
   EXPECT_EQ(a[0].attempt, 1U);
   s.Finish(a[0].env_id, {1, 1});
   EXPECT_TRUE(s.Idle());
+}
+
+
+// "mute" is alive but none of its attempts ever gives a sample; "ok" serves. Two rounds of
+// silent attempts on both slots bench "mute": the retries then wait for "ok".
+TEST(EpisodeScheduler, ASimulatorWhoseAttemptsStaySilentIsBenchedAndItsRetriesGoElsewhere) {
+  EpisodeScheduler s(1.0);
+  s.AddSimulator("mute", 2);
+  s.AddSimulator("ok", 1);
+  for (uint64_t i = 0; i < 4; ++i) s.Enqueue(Spec(i));
+  auto a = s.Assign(0.0);  // mute: 0, 1; ok: 2
+  ASSERT_EQ(a.size(), 3U);
+  s.Touch(a[2].env_id, {2, 0}, 0.9);
+  EXPECT_EQ(s.ExpireLeases(1.5).size(), 2U);  // mute's first round
+  EXPECT_TRUE(s.TakeBenched().empty());
+  auto b = s.Assign(1.5);  // the retries go to mute's free slots once more
+  ASSERT_EQ(b.size(), 2U);
+  EXPECT_EQ(b[0].simulator_id, "mute");
+  s.Touch(a[2].env_id, {2, 0}, 1.8);
+  EXPECT_EQ(s.ExpireLeases(2.6).size(), 2U);  // its second round: benched
+  EXPECT_EQ(s.TakeBenched(), std::vector<std::string>{"mute"});
+  EXPECT_TRUE(s.TakeBenched().empty());
+  EXPECT_TRUE(s.Benched("mute", 2.6));
+  EXPECT_TRUE(s.Assign(2.6).empty());  // mute's slots are free, but take nothing
+  s.Finish(a[2].env_id, {2, 0});
+  const auto c = s.Assign(2.7);
+  ASSERT_EQ(c.size(), 1U);
+  EXPECT_EQ(c[0].simulator_id, "ok");
+  EXPECT_EQ(c[0].attempt, 2U);  // the oldest work first
+  // After kBenchLeases leases mute is tried again, and one more silent attempt benches it again.
+  const double later = 2.6 + EpisodeScheduler::kBenchLeases * 1.0 + 0.1;
+  EXPECT_FALSE(s.Benched("mute", later));
+  const auto d = s.Assign(later);
+  ASSERT_EQ(d.size(), 2U);
+  EXPECT_EQ(d[0].simulator_id, "mute");
+  EXPECT_EQ(s.ExpireLeases(later + 1.5).size(), 3U);  // ok's episode too: it went silent as well
+  EXPECT_EQ(s.TakeBenched(), std::vector<std::string>{"mute"});
+}
+
+TEST(EpisodeScheduler, OneSampleClearsASimulatorsSilentAttempts) {
+  EpisodeScheduler s(1.0);
+  s.AddSimulator("slow", 1);
+  s.AddSimulator("ok", 1);
+  for (uint64_t i = 0; i < 3; ++i) s.Enqueue(Spec(i));
+  auto a = s.Assign(0.0);
+  ASSERT_EQ(s.ExpireLeases(1.5).size(), 2U);  // one silent attempt each
+  auto b = s.Assign(1.5);
+  ASSERT_EQ(b.size(), 2U);
+  s.Touch(b[0].env_id, {b[0].spec.episode_id, b[0].attempt}, 2.0);  // slow is heard once
+  s.Touch(b[1].env_id, {b[1].spec.episode_id, b[1].attempt}, 2.0);
+  s.ExpireLeases(3.5);
+  EXPECT_TRUE(s.TakeBenched().empty());
+  EXPECT_FALSE(s.Benched("slow", 3.5));
+}
+
+TEST(EpisodeScheduler, WhenEverySimulatorIsBenchedAllAreTriedStill) {
+  EpisodeScheduler s(1.0);
+  s.AddSimulator("a", 1);
+  s.AddSimulator("b", 1);
+  for (uint64_t i = 0; i < 2; ++i) s.Enqueue(Spec(i));
+  double t = 0.0;
+  for (int round = 0; round < 2; ++round, t += 1.5) {
+    ASSERT_EQ(s.Assign(t).size(), 2U);
+    ASSERT_EQ(s.ExpireLeases(t + 1.1).size(), 2U);
+  }
+  EXPECT_EQ(s.TakeBenched().size(), 2U);
+  EXPECT_TRUE(s.Benched("a", t) && s.Benched("b", t));
+  EXPECT_EQ(s.Assign(t).size(), 2U);  // a perception that is down silences them all alike
+}
+
+TEST(EpisodeScheduler, ASimulatorThatComesBackStartsWithACleanRecord) {
+  EpisodeScheduler s(1.0);
+  s.AddSimulator("x", 1);
+  s.AddSimulator("y", 1);
+  for (uint64_t i = 0; i < 2; ++i) s.Enqueue(Spec(i));
+  auto a = s.Assign(0.0);
+  s.Touch(a[1].env_id, {a[1].spec.episode_id, 0}, 0.5);
+  s.ExpireLeases(1.1);
+  s.Assign(1.1);
+  s.Touch(a[1].env_id, {a[1].spec.episode_id, 0}, 1.5);
+  s.ExpireLeases(2.2);
+  ASSERT_TRUE(s.Benched("x", 2.2));
+  s.RemoveSimulator("x");
+  s.AddSimulator("x", 1);
+  EXPECT_FALSE(s.Benched("x", 2.2));
 }
 
 }  // namespace

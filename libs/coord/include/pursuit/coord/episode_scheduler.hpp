@@ -3,6 +3,13 @@
 // a lease that is not renewed (by samples of the episode) before it expires puts the episode
 // back in the queue with the next attempt number, so a dead or hung simulator costs time, not
 // data. Envs are numbered by the scheduler in the order their slots were discovered.
+//
+// A simulator can be alive (its heartbeats heard) and still never deliver a sample: seen with DDS
+// Security under load, where one simulator's data path never matched while its status did. Its
+// slots would take every retry and the run would loop on it. So a simulator whose attempts
+// expire without one sample, as many times in a row as twice its slots, is benched: for
+// kBenchLeases leases its slots take no episode while some other simulator is not benched. Then it
+// is tried again, and one more silent attempt benches it again; one sample clears it.
 
 #include <cstdint>
 #include <deque>
@@ -41,6 +48,11 @@ class EpisodeScheduler {
   void Finish(uint32_t env_id, const EpisodeKey& key);
   // Re-queues episodes whose lease expired; returns the expired assignments.
   std::vector<Assignment> ExpireLeases(double now_s);
+  // Simulators benched since the last call (each time one is benched), for the log.
+  std::vector<std::string> TakeBenched();
+  bool Benched(const std::string& simulator_id, double now_s) const;
+
+  static constexpr double kBenchLeases = 4.0;
 
   size_t Pending() const { return queue_.size(); }
   size_t InFlight() const { return running_.size(); }
@@ -55,14 +67,23 @@ class EpisodeScheduler {
   struct Lease {
     Assignment assignment;
     double deadline_s = 0.0;
+    bool heard = false;  // a sample of this attempt arrived
+  };
+  struct Silence {
+    uint32_t strikes = 0;  // attempts in a row that expired without a sample
+    double benched_until_s = -1.0;
   };
   void Requeue(const Assignment& a);
+  void Strike(const std::string& simulator_id, double now_s);
+  bool Usable(const std::string& simulator_id, double now_s) const;
 
   double lease_s_;
   std::map<uint32_t, Slot> slots_;                  // env id -> slot
   std::map<std::string, uint32_t> slot_count_;      // simulator -> slots registered
   std::deque<std::pair<EpisodeSpec, uint32_t>> queue_;  // spec, attempt
   std::map<uint32_t, Lease> running_;               // env id -> lease
+  std::map<std::string, Silence> silence_;         // simulator -> its silent attempts
+  std::vector<std::string> newly_benched_;
   uint32_t next_env_id_ = 0;
 };
 
