@@ -12,7 +12,14 @@ set(cli_tests cli_train_test cli_bad_input_test services_test transport_test fau
   resume_test recovery_test scale_test stop_test mobile_test multihost_test security_test
   hostile_peer_test)
 foreach(t IN LISTS cli_tests)
-  pursuit_add_gtest(pursuit_${t} LABEL integration TIMEOUT 300
+  # The security tests run alone: Fast DDS 2.9's secure discovery, on a CPU saturated by the
+  # tests beside them, sometimes never matches a pair of participants or endpoints
+  # (docs/decisions.md), and these tests are about security, not load.
+  set(serial)
+  if(t STREQUAL "security_test")
+    set(serial RUN_SERIAL)
+  endif()
+  pursuit_add_gtest(pursuit_${t} LABEL integration TIMEOUT 300 ${serial}
     SOURCES ${t}.cpp
     LIBS pursuit::services)
   target_compile_definitions(pursuit_${t} PRIVATE

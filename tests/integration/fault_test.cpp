@@ -1,6 +1,6 @@
 // Faults while training (issue: training that survives): a simulator killed with SIGKILL or
 // hung with SIGSTOP in the middle of a run, and reproducibility of episodes however many
-// simulators run them; a simulator alive but never heard from. Domains 146-149 and 190.
+// simulators run them; a simulator alive whose attempts all stall. Domains 146-149 and 190.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -132,6 +132,14 @@ TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
 // A simulator can be alive and still never deliver a sample: here no perception serves its
 // frames (perception's --simulators names the other one). Its attempts expire without a sample,
 // it is benched, and the run completes on the other simulator with every transition counted once.
+// Episodes of 60 s (900 steps), enough that the served simulator is still busy when the silent
+// one's second round of 1.5 s leases ends: 16 take it 8 s; under AddressSanitizer 8 take 24 s.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kUnservedRunEpisodes = 8;
+#else
+constexpr int kUnservedRunEpisodes = 16;
+#endif
+
 TEST(Faults, ASimulatorNeverHeardFromIsBenchedAndTheRunCompletesOnTheOther) {
   const std::string out = FreshDir("fault-unserved");
   const std::string logs = out + "-logs";
@@ -150,7 +158,8 @@ TEST(Faults, ASimulatorNeverHeardFromIsBenchedAndTheRunCompletesOnTheOther) {
   const std::string train_log = out + "-train.log";
   std::filesystem::remove(train_log);
   ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "149", "--out",
-                      out, "--set", "train.episodes=16", "--set", "eval.scenarios=[]", "--set",
+                      out, "--set", "train.episodes=" + std::to_string(kUnservedRunEpisodes),
+                      "--set", "eval.scenarios=[]", "--set",
                       "services.lease_s=1.5", "--set", "scenarios.head/swing.episode_s=60"},
                      train_log);
   const auto rc = train.Wait(240.0);
@@ -158,17 +167,15 @@ TEST(Faults, ASimulatorNeverHeardFromIsBenchedAndTheRunCompletesOnTheOther) {
   ASSERT_EQ(*rc, 0) << ReadText(train_log);
   const auto report = ReadJson(out + "/report.json");
   const auto& t = report["transitions"];
-  EXPECT_EQ(report["episodes"], 16);
-  // 16 episodes of 60 s: the other simulator is still busy when the silent one's second round
-  // of 1.5 s leases ends.
-  EXPECT_EQ(report["env_steps"], 16 * 900);
+  EXPECT_EQ(report["episodes"], kUnservedRunEpisodes);
+  EXPECT_EQ(report["env_steps"], kUnservedRunEpisodes * 900);
   EXPECT_EQ(t["published"], report["env_steps"]);
   EXPECT_EQ(t["received_by_learners"], report["env_steps"]);
   EXPECT_EQ(t["duplicates_at_learners"], 0);
   EXPECT_GE(t["retried_attempts"], 4);  // two silent rounds on both of its slots
   EXPECT_GE(t["benched_simulators"], 1);
   const std::string log = ReadText(train_log);
-  EXPECT_NE(log.find("simulator simulator-unserved is alive but its last attempts gave no sample"),
+  EXPECT_NE(log.find("simulator simulator-unserved is alive but its last attempts stalled"),
             std::string::npos)
       << log;
   std::printf("%d attempts re-run, the silent simulator benched %d time(s)\n",

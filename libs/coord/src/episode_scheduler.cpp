@@ -23,7 +23,7 @@ std::vector<Assignment> EpisodeScheduler::RemoveSimulator(const std::string& sim
     it = slots_.erase(it);
   }
   slot_count_.erase(simulator_id);
-  silence_.erase(simulator_id);  // one that comes back has announced itself anew
+  stalls_.erase(simulator_id);  // one that comes back has announced itself anew
   return lost;
 }
 
@@ -54,8 +54,6 @@ void EpisodeScheduler::Touch(uint32_t env_id, const EpisodeKey& key, double now_
   const Assignment& a = it->second.assignment;
   if (a.spec.episode_id == key.episode_id && a.attempt == key.attempt) {
     it->second.deadline_s = now_s + lease_s_;
-    it->second.heard = true;
-    silence_.erase(a.simulator_id);
   }
 }
 
@@ -63,14 +61,19 @@ void EpisodeScheduler::Finish(uint32_t env_id, const EpisodeKey& key) {
   auto it = running_.find(env_id);
   if (it == running_.end()) return;
   const Assignment& a = it->second.assignment;
-  if (a.spec.episode_id == key.episode_id && a.attempt == key.attempt) running_.erase(it);
+  if (a.spec.episode_id == key.episode_id && a.attempt == key.attempt) {
+    stalls_.erase(a.simulator_id);
+    expired_since_finish_ = 0;
+    running_.erase(it);
+  }
 }
 
 std::vector<Assignment> EpisodeScheduler::ExpireLeases(double now_s) {
   std::vector<Assignment> expired;
   for (auto it = running_.begin(); it != running_.end();) {
     if (it->second.deadline_s < now_s) {
-      if (!it->second.heard) Strike(it->second.assignment.simulator_id, now_s);
+      Strike(it->second.assignment.simulator_id, now_s);
+      ++expired_since_finish_;
       expired.push_back(it->second.assignment);
       Requeue(it->second.assignment);
       it = running_.erase(it);
@@ -82,7 +85,7 @@ std::vector<Assignment> EpisodeScheduler::ExpireLeases(double now_s) {
 }
 
 void EpisodeScheduler::Strike(const std::string& simulator_id, double now_s) {
-  Silence& s = silence_[simulator_id];
+  Stalls& s = stalls_[simulator_id];
   ++s.strikes;
   if (s.strikes >= 2 * slot_count_[simulator_id] && s.benched_until_s <= now_s) {
     s.benched_until_s = now_s + kBenchLeases * lease_s_;
@@ -91,8 +94,8 @@ void EpisodeScheduler::Strike(const std::string& simulator_id, double now_s) {
 }
 
 bool EpisodeScheduler::Benched(const std::string& simulator_id, double now_s) const {
-  auto it = silence_.find(simulator_id);
-  return it != silence_.end() && it->second.benched_until_s > now_s;
+  auto it = stalls_.find(simulator_id);
+  return it != stalls_.end() && it->second.benched_until_s > now_s;
 }
 
 bool EpisodeScheduler::Usable(const std::string& simulator_id, double now_s) const {

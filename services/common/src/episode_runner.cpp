@@ -233,10 +233,17 @@ void EpisodeRunner::Schedule(RunState& state, double now) {
   }
   for (const auto& simulator : state.scheduler.TakeBenched()) {
     core::Logger("runner")->warn(
-        "simulator {} is alive but its last attempts gave no sample: it takes no episode for "
-        "{:.0f} s while another simulator can (is its data path to perception matched?)",
+        "simulator {} is alive but its last attempts stalled: it takes no episode for {:.0f} s "
+        "while another simulator can (are its frames and actions matched over DDS?)",
         simulator, coord::EpisodeScheduler::kBenchLeases * options_.lease_s);
     ++counters_.benched;
+  }
+  if (state.scheduler.StalledEverywhere()) {
+    throw std::runtime_error(
+        std::to_string(state.scheduler.ExpiredSinceFinish()) +
+        " attempts in a row stalled on every one of " + std::to_string(state.scheduler.Slots()) +
+        " simulator slot(s) with no episode finished; are perception and the learner matched "
+        "with the simulators over DDS (pursuit status)?");
   }
 }
 

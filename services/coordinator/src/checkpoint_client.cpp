@@ -13,18 +13,18 @@ CheckpointClient::CheckpointClient(transport::Participant& participant,
                                    const std::string& coordinator_id, std::string behaviour,
                                    std::string checkpoint_link,
                                    std::function<uint64_t()> published,
-                                   std::function<bool()> learner_gone)
+                                   std::function<bool()> give_up)
     : requester_(participant, "pursuit/learner/checkpoint", coordinator_id + "-checkpoint"),
       behaviour_(std::move(behaviour)),
       checkpoint_link_(std::move(checkpoint_link)),
       published_(std::move(published)),
-      learner_gone_(std::move(learner_gone)) {}
+      give_up_(std::move(give_up)) {}
 
 // Asks the learner to write (or restore) a checkpoint; a write first waits for the experience
 // the ledger counts and pays the replay debt. Throws with the learner's error.
 msg::CheckpointReply CheckpointClient::Call(const msg::CheckpointRequest& request,
                                             double wait_for_service_s,
-                                            const std::function<bool()>& learner_gone) {
+                                            const std::function<bool()>& give_up) {
   if (!requester_.WaitForService(
           std::chrono::milliseconds(static_cast<int64_t>(wait_for_service_s * 1000.0)))) {
     throw std::runtime_error("no learner answers checkpoint requests on the domain");
@@ -40,8 +40,8 @@ msg::CheckpointReply CheckpointClient::Call(const msg::CheckpointRequest& reques
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(restore ? 60 : 900);
   std::optional<msg::CheckpointReply> reply;
   while (!reply && std::chrono::steady_clock::now() < deadline) {
-    reply = requester_.Call(request, std::chrono::seconds(restore ? 2 : 900), learner_gone);
-    if (!restore || (learner_gone && learner_gone())) break;
+    reply = requester_.Call(request, std::chrono::seconds(restore ? 2 : 900), give_up);
+    if (!restore || (give_up && give_up())) break;
   }
   const std::string what = restore ? "restore checkpoint from " : "checkpoint ";
   if (!reply) {
@@ -94,7 +94,7 @@ msg::CheckpointReply CheckpointClient::Write(const nlohmann::json& ledger,
   msg::CheckpointRequest request = WriteRequest();
   request.ledger(ledger.dump());
   request.at_update(at_update);
-  const msg::CheckpointReply reply = Call(request, wait_for_service_s, learner_gone_);
+  const msg::CheckpointReply reply = Call(request, wait_for_service_s, give_up_);
   written_.push_back({{"seq", reply.seq()},
                       {"episodes_done", episodes_done},
                       {"replay_updates", reply.updates()},
@@ -105,7 +105,7 @@ msg::CheckpointReply CheckpointClient::Write(const nlohmann::json& ledger,
 void CheckpointClient::Barrier() {
   msg::CheckpointRequest request = WriteRequest();
   request.barrier(true);
-  const msg::CheckpointReply reply = Call(request, 15.0, learner_gone_);
+  const msg::CheckpointReply reply = Call(request, 15.0, give_up_);
   ++barriers_;
   updates_at_barriers_.push_back(reply.updates());
 }

@@ -5,6 +5,7 @@
 
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
+#include "pursuit/core/eviction.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/learn/learners.hpp"
 #include "pursuit/robots/policies.hpp"
@@ -352,13 +353,7 @@ void LearnerService::OnCommand(msg::EpisodeCommand&& command) {
     return;
   }
   if (it == commands_.end()) {
-    while (commands_.size() >= kMaxTrackedEnvs) {
-      auto oldest = commands_.begin();
-      for (auto e = commands_.begin(); e != commands_.end(); ++e) {
-        if (e->second.last_used < oldest->second.last_used) oldest = e;
-      }
-      commands_.erase(oldest);
-    }
+    while (commands_.size() >= kMaxTrackedEnvs) core::EvictLeastRecentlyUsed(commands_);
     it = commands_.emplace(key, EnvEpisode{}).first;
   }
   it->second.command = std::move(command);

@@ -1,6 +1,7 @@
 #include "pursuit/services/perception_service.hpp"
 
 #include "pursuit/core/errors.hpp"
+#include "pursuit/core/eviction.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
@@ -99,20 +100,12 @@ bool PerceptionService::Extract(const msg::SensorRow& row, EnvState& env,
 void PerceptionService::Evict() {
   // A real episode's attempt takes a frame every control step; a sender that floods new attempts
   // leaves one frame in each. Those go first, then the least recently used.
-  auto victim = envs_.end();
-  for (auto e = envs_.begin(); e != envs_.end(); ++e) {
-    const bool newcomer = e->second.frames <= 1;
-    if (victim == envs_.end()) {
-      victim = e;
-      continue;
-    }
-    const bool victim_newcomer = victim->second.frames <= 1;
-    if (newcomer != victim_newcomer ? newcomer
-                                    : e->second.last_used < victim->second.last_used) {
-      victim = e;
-    }
-  }
-  if (victim != envs_.end()) envs_.erase(victim);
+  core::EvictFirst(envs_, [](const auto& a, const auto& b) {
+    const bool a_newcomer = a.second.frames <= 1;
+    const bool b_newcomer = b.second.frames <= 1;
+    if (a_newcomer != b_newcomer) return a_newcomer;
+    return a.second.last_used < b.second.last_used;
+  });
 }
 
 PerceptionService::EnvState* PerceptionService::InStepOrder(const msg::SensorRow& row,

@@ -64,7 +64,7 @@ TEST(EpisodeScheduler, RemovedSimulatorsEpisodesMoveElsewhere) {
 
 
 // "mute" is alive but none of its attempts ever gives a sample; "ok" serves. Two rounds of
-// silent attempts on both slots bench "mute": the retries then wait for "ok".
+// expired attempts on both slots bench "mute": the retries then wait for "ok".
 TEST(EpisodeScheduler, ASimulatorWhoseAttemptsStaySilentIsBenchedAndItsRetriesGoElsewhere) {
   EpisodeScheduler s(1.0);
   s.AddSimulator("mute", 2);
@@ -95,24 +95,48 @@ TEST(EpisodeScheduler, ASimulatorWhoseAttemptsStaySilentIsBenchedAndItsRetriesGo
   const auto d = s.Assign(later);
   ASSERT_EQ(d.size(), 2U);
   EXPECT_EQ(d[0].simulator_id, "mute");
-  EXPECT_EQ(s.ExpireLeases(later + 1.5).size(), 3U);  // ok's episode too: it went silent as well
+  EXPECT_EQ(s.ExpireLeases(later + 1.5).size(), 3U);  // ok's episode too: its first stall
   EXPECT_EQ(s.TakeBenched(), std::vector<std::string>{"mute"});
 }
 
-TEST(EpisodeScheduler, OneSampleClearsASimulatorsSilentAttempts) {
+// Samples alone do not clear it: a simulator whose first frame arrives and then no more (the
+// actions to it never matched) stalls as surely as a silent one. A finished episode clears it.
+TEST(EpisodeScheduler, OneFinishedEpisodeClearsASimulatorsExpiredAttempts) {
   EpisodeScheduler s(1.0);
   s.AddSimulator("slow", 1);
   s.AddSimulator("ok", 1);
-  for (uint64_t i = 0; i < 3; ++i) s.Enqueue(Spec(i));
+  for (uint64_t i = 0; i < 4; ++i) s.Enqueue(Spec(i));
   auto a = s.Assign(0.0);
-  ASSERT_EQ(s.ExpireLeases(1.5).size(), 2U);  // one silent attempt each
-  auto b = s.Assign(1.5);
+  s.Touch(a[0].env_id, {a[0].spec.episode_id, 0}, 0.5);  // heard, then nothing
+  s.Touch(a[1].env_id, {a[1].spec.episode_id, 0}, 0.5);
+  ASSERT_EQ(s.ExpireLeases(1.6).size(), 2U);  // one stalled attempt each
+  auto b = s.Assign(1.6);
   ASSERT_EQ(b.size(), 2U);
-  s.Touch(b[0].env_id, {b[0].spec.episode_id, b[0].attempt}, 2.0);  // slow is heard once
-  s.Touch(b[1].env_id, {b[1].spec.episode_id, b[1].attempt}, 2.0);
-  s.ExpireLeases(3.5);
+  s.Finish(b[0].env_id, {b[0].spec.episode_id, b[0].attempt});  // slow finishes one
+  s.Finish(b[1].env_id, {b[1].spec.episode_id, b[1].attempt});
+  auto c = s.Assign(1.7);
+  ASSERT_EQ(c.size(), 2U);
+  ASSERT_EQ(s.ExpireLeases(2.8).size(), 2U);  // a stall again: one in a row, not two
   EXPECT_TRUE(s.TakeBenched().empty());
-  EXPECT_FALSE(s.Benched("slow", 3.5));
+  EXPECT_FALSE(s.Benched("slow", 2.8));
+}
+
+TEST(EpisodeScheduler, AttemptsThatAreHeardButNeverFinishBenchTheirSimulator) {
+  EpisodeScheduler s(1.0);
+  s.AddSimulator("stuck", 1);
+  s.AddSimulator("ok", 1);
+  for (uint64_t i = 0; i < 3; ++i) s.Enqueue(Spec(i));
+  double t = 0.0;
+  for (int round = 0; round < 2; ++round) {
+    const auto a = s.Assign(t);
+    for (const auto& x : a) {
+      if (x.simulator_id == "stuck") s.Touch(x.env_id, {x.spec.episode_id, x.attempt}, t + 0.5);
+      if (x.simulator_id == "ok") s.Finish(x.env_id, {x.spec.episode_id, x.attempt});
+    }
+    s.ExpireLeases(t + 1.6);
+    t += 1.6;
+  }
+  EXPECT_EQ(s.TakeBenched(), std::vector<std::string>{"stuck"});
 }
 
 TEST(EpisodeScheduler, WhenEverySimulatorIsBenchedAllAreTriedStill) {
@@ -127,7 +151,33 @@ TEST(EpisodeScheduler, WhenEverySimulatorIsBenchedAllAreTriedStill) {
   }
   EXPECT_EQ(s.TakeBenched().size(), 2U);
   EXPECT_TRUE(s.Benched("a", t) && s.Benched("b", t));
-  EXPECT_EQ(s.Assign(t).size(), 2U);  // a perception that is down silences them all alike
+  EXPECT_EQ(s.Assign(t).size(), 2U);  // a perception that is down stalls them all alike
+  EXPECT_FALSE(s.StalledEverywhere());  // 4 expired attempts on 2 slots
+  for (int round = 0; round < 2; ++round, t += 1.5) {
+    ASSERT_EQ(s.ExpireLeases(t + 1.1).size(), 2U);
+    ASSERT_EQ(s.Assign(t + 1.1).size(), 2U);
+  }
+  EXPECT_TRUE(s.StalledEverywhere());  // 8: nothing is being done anywhere
+  const auto running = s.ExpireLeases(t + 2.0);
+  s.Assign(t + 2.0);
+  EXPECT_EQ(running.size(), 2U);
+}
+
+TEST(EpisodeScheduler, AFinishedEpisodeAnywhereEndsTheStallCount) {
+  EpisodeScheduler s(1.0);
+  s.AddSimulator("a", 1);
+  for (uint64_t i = 0; i < 2; ++i) s.Enqueue(Spec(i));
+  double t = 0.0;
+  for (int round = 0; round < 3; ++round, t += 1.5) {
+    s.Assign(t);
+    s.ExpireLeases(t + 1.1);
+  }
+  EXPECT_EQ(s.ExpiredSinceFinish(), 3U);
+  const auto a = s.Assign(t);
+  ASSERT_EQ(a.size(), 1U);
+  s.Finish(a[0].env_id, {a[0].spec.episode_id, a[0].attempt});
+  EXPECT_EQ(s.ExpiredSinceFinish(), 0U);
+  EXPECT_FALSE(s.StalledEverywhere());
 }
 
 TEST(EpisodeScheduler, ASimulatorThatComesBackStartsWithACleanRecord) {

@@ -4,12 +4,14 @@
 // back in the queue with the next attempt number, so a dead or hung simulator costs time, not
 // data. Envs are numbered by the scheduler in the order their slots were discovered.
 //
-// A simulator can be alive (its heartbeats heard) and still never deliver a sample: seen with DDS
-// Security under load, where one simulator's data path never matched while its status did. Its
-// slots would take every retry and the run would loop on it. So a simulator whose attempts
-// expire without one sample, as many times in a row as twice its slots, is benched: for
-// kBenchLeases leases its slots take no episode while some other simulator is not benched. Then it
-// is tried again, and one more silent attempt benches it again; one sample clears it.
+// A simulator can be alive (its heartbeats heard) and still never finish an episode: seen with
+// DDS Security under load, where one simulator's frames, or the actions to it, never matched
+// while its status did. Its slots would take every retry and the run would loop on it. So a
+// simulator whose attempts expire, as many times in a row as twice its slots with no episode
+// finished on it in between, is benched: for kBenchLeases leases its slots take no episode while
+// some other simulator is not benched. Then it is tried again, and one more expired attempt
+// benches it again; one finished episode clears it. When attempts expire on every slot four
+// times over with no episode finished anywhere, nothing is being done: StalledEverywhere().
 
 #include <cstdint>
 #include <deque>
@@ -51,6 +53,11 @@ class EpisodeScheduler {
   // Simulators benched since the last call (each time one is benched), for the log.
   std::vector<std::string> TakeBenched();
   bool Benched(const std::string& simulator_id, double now_s) const;
+  // Attempts expired, since the last finished episode, four times the slots or more.
+  bool StalledEverywhere() const {
+    return !slots_.empty() && expired_since_finish_ >= 4 * slots_.size();
+  }
+  size_t ExpiredSinceFinish() const { return expired_since_finish_; }
 
   static constexpr double kBenchLeases = 4.0;
 
@@ -67,10 +74,9 @@ class EpisodeScheduler {
   struct Lease {
     Assignment assignment;
     double deadline_s = 0.0;
-    bool heard = false;  // a sample of this attempt arrived
   };
-  struct Silence {
-    uint32_t strikes = 0;  // attempts in a row that expired without a sample
+  struct Stalls {
+    uint32_t strikes = 0;  // attempts in a row that expired, none finished since
     double benched_until_s = -1.0;
   };
   void Requeue(const Assignment& a);
@@ -82,8 +88,9 @@ class EpisodeScheduler {
   std::map<std::string, uint32_t> slot_count_;      // simulator -> slots registered
   std::deque<std::pair<EpisodeSpec, uint32_t>> queue_;  // spec, attempt
   std::map<uint32_t, Lease> running_;               // env id -> lease
-  std::map<std::string, Silence> silence_;         // simulator -> its silent attempts
+  std::map<std::string, Stalls> stalls_;         // simulator -> its expired attempts
   std::vector<std::string> newly_benched_;
+  size_t expired_since_finish_ = 0;
   uint32_t next_env_id_ = 0;
 };
 

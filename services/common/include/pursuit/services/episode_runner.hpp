@@ -49,7 +49,7 @@ struct RunnerCounters {
   uint64_t committed = 0;
   uint64_t failed = 0;
   uint64_t retried = 0;
-  uint64_t benched = 0;  // times a live simulator that gave no sample was benched
+  uint64_t benched = 0;  // times a live simulator whose attempts stalled was benched
   uint64_t duplicates = 0;
   uint64_t stale = 0;
   unsigned max_policy_version = 0;  // highest policy_version in this run's actions

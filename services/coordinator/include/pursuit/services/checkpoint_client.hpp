@@ -21,11 +21,11 @@ namespace pursuit::services {
 
 class CheckpointClient {
  public:
-  // `published` reads the transitions published so far; `learner_gone` ends a wait for a
+  // `published` reads the transitions published so far; `give_up` ends a wait for a
   // reply: a learner that left the domain, or a stop that waited long enough.
   CheckpointClient(transport::Participant& participant, const std::string& coordinator_id,
                    std::string behaviour, std::string checkpoint_link,
-                   std::function<uint64_t()> published, std::function<bool()> learner_gone);
+                   std::function<uint64_t()> published, std::function<bool()> give_up);
 
   // Restores `point`'s checkpoint in the learner (its weight versions continue above
   // `version_floor`); returns report.json's "resumed" entry for it.
@@ -50,13 +50,13 @@ class CheckpointClient {
   // A write request: every transition published so far must be in the learner's buffer.
   msg::CheckpointRequest WriteRequest() const;
   msg::CheckpointReply Call(const msg::CheckpointRequest& request, double wait_for_service_s,
-                            const std::function<bool()>& learner_gone);
+                            const std::function<bool()>& give_up);
 
   Requester requester_;
   const std::string behaviour_;
   const std::string checkpoint_link_;
   const std::function<uint64_t()> published_;
-  const std::function<bool()> learner_gone_;
+  const std::function<bool()> give_up_;
   nlohmann::json written_ = nlohmann::json::array();
   int failures_ = 0;
   uint64_t barriers_ = 0;
