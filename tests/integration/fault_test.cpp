@@ -133,9 +133,10 @@ TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
 // frames (perception's --simulators names the other one). Its attempts expire without a sample,
 // it is benched, and the run completes on the other simulator with every transition counted once.
 // Episodes of 60 s (900 steps), enough that the served simulator is still busy when the silent
-// one's second round of 1.5 s leases ends: 16 take it 8 s; under AddressSanitizer 8 take 24 s.
+// one's second round of 1.5 s leases ends: 16 take it 8 s; under AddressSanitizer, where a step
+// costs several times more, 4 are enough.
 #if defined(__SANITIZE_ADDRESS__)
-constexpr int kUnservedRunEpisodes = 8;
+constexpr int kUnservedRunEpisodes = 4;
 #else
 constexpr int kUnservedRunEpisodes = 16;
 #endif
