@@ -85,8 +85,8 @@ TEST(Security, ASecureRunCompletesWithEveryTransitionCountedOnce) {
                              "--set", "train.episodes=8", "--set", "eval.scenarios=[head/static]",
                              "--set", "eval.episodes=2"}),
                      train_log);
-  // Alone it takes 6 s, 40 s under the sanitizers beside other tests: a run still going after
-  // 200 s has stalled, and its logs say where.
+  // It takes 6 s, 15-21 s under the sanitizers: a run still going after 200 s has stalled, and
+  // its logs say where.
   const std::optional<int> rc = train.Wait(200.0);
   ASSERT_TRUE(rc.has_value()) << "the secure run did not end in 200 s\n"
                               << ReadText(train_log) << ServiceLogs(out + "/logs");

@@ -85,9 +85,10 @@ std::vector<Assignment> EpisodeScheduler::ExpireLeases(double now_s) {
 }
 
 void EpisodeScheduler::Strike(const std::string& simulator_id, double now_s) {
+  const auto slots = slot_count_.find(simulator_id);  // a running attempt's simulator is known
   Stalls& s = stalls_[simulator_id];
   ++s.strikes;
-  if (s.strikes >= 2 * slot_count_[simulator_id] && s.benched_until_s <= now_s) {
+  if (slots != slot_count_.end() && s.strikes >= 2 * slots->second && s.benched_until_s <= now_s) {
     s.benched_until_s = now_s + kBenchLeases * lease_s_;
     newly_benched_.push_back(simulator_id);
   }
