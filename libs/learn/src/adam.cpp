@@ -20,6 +20,19 @@ void AdamT<Scalar>::Reset() {
 }
 
 template <typename Scalar>
+void AdamT<Scalar>::Restore(int64_t steps, const Vector& m, const Vector& v) {
+  if (steps < 0) throw std::invalid_argument("negative step count " + std::to_string(steps));
+  if (m.size() != m_.size() || v.size() != v_.size()) {
+    throw std::invalid_argument("moments of " + std::to_string(m.size()) + "/" +
+                                std::to_string(v.size()) + " values, the optimiser has " +
+                                std::to_string(m_.size()));
+  }
+  t_ = steps;
+  m_ = m;
+  v_ = v;
+}
+
+template <typename Scalar>
 void AdamT<Scalar>::Step(Eigen::Ref<Vector> params, const Eigen::Ref<const Vector>& grad,
                          double stepsize) {
   if (params.size() != m_.size() || grad.size() != m_.size()) {

@@ -15,7 +15,8 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w,
   std::vector<std::string> keys{"wires", "hidden", "learning_rate", "gamma", "smoothing",
                                 "epsilon", "update", "advantage_k_per_second", "exploration_std",
                                 "replay_capacity", "publish_every", "target_sync_every", "seed",
-                                "state_scale", "state_offset", "inputs", "reward"};
+                                "state_scale", "state_offset", "inputs", "reward", "optimizer",
+                                "td_error_clip"};
   keys.insert(keys.end(), also.begin(), also.end());
   n.RejectUnknownKeys(keys);
   w.wires = n.GetInt("wires", w.wires, 1, 256);
@@ -33,6 +34,10 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w,
   w.replay_capacity = n.GetInt("replay_capacity", w.replay_capacity, 1, 100000000);
   w.publish_every = n.GetInt("publish_every", w.publish_every, 1, 1000000);
   w.target_sync_every = n.GetInt("target_sync_every", w.target_sync_every, 0, 1000000);
+  const std::string optimizer =
+      n.GetChoice("optimizer", WfnnOptimizerName(w.optimizer), {"sgd", "adam"});
+  w.optimizer = optimizer == "adam" ? learn::WfnnOptimizer::kAdam : learn::WfnnOptimizer::kSgd;
+  w.td_error_clip = n.GetDouble("td_error_clip", w.td_error_clip, 0.0, 1e6);
   w.seed = static_cast<uint64_t>(n.GetInt("seed", static_cast<int>(w.seed), 0, 2147483647));
   w.state_scale = n.GetDoubleList("state_scale", w.state_scale);
   w.state_offset = n.GetDoubleList("state_offset", w.state_offset);

@@ -46,6 +46,7 @@ WfnnLearner::WfnnLearner(const WfnnConfig& config)
   std::mt19937_64 init_rng(core::EpisodeSeed(config_.seed, 0, kInitStream));
   learner_net_ = q_.MakeNetwork(init_rng);
   target_net_ = learner_net_;
+  if (config_.optimizer == WfnnOptimizer::kAdam) adam_ = Adam(learner_net_.ParameterCount());
   acting_ = std::make_shared<const Mlp>(learner_net_);
 }
 
@@ -150,7 +151,7 @@ void WfnnLearner::UpdateLocked(const ReplayTransition& t, WfnnTrainStats& stats)
     ++stats.skipped;
     return;
   }
-  learner_net_.SgdStep(gradients, config_.learning_rate);
+  StepWeightsLocked(gradients);
   stats.mean_loss += loss;
   ++stats.updates;
   ++updates_;
@@ -158,6 +159,16 @@ void WfnnLearner::UpdateLocked(const ReplayTransition& t, WfnnTrainStats& stats)
     target_net_ = learner_net_;
   }
   if (++since_publish_ >= config_.publish_every) PublishLocked();
+}
+
+void WfnnLearner::StepWeightsLocked(const MlpGradients& gradients) {
+  if (config_.optimizer == WfnnOptimizer::kSgd) {
+    learner_net_.SgdStep(gradients, config_.learning_rate);
+    return;
+  }
+  Eigen::VectorXd parameters = learner_net_.Parameters();
+  adam_.Step(parameters, gradients.Flatten(), config_.learning_rate);
+  learner_net_.SetParameters(parameters);
 }
 
 void WfnnLearner::RaiseVersionTo(unsigned floor) {

@@ -19,7 +19,8 @@ using codec::ByteReader;
 using codec::ByteWriter;
 
 constexpr std::size_t kMagicSize = kWfnnMagic.size();
-constexpr std::string_view kOptimiser = "sgd";
+// Format 1 ended the config at its seed: plain SGD, no TD-error clipping.
+constexpr uint32_t kFormatBeforeOptimizer = 1;
 
 void PutVector(ByteWriter& w, const std::vector<double>& v) {
   w.Put<uint32_t>(static_cast<uint32_t>(v.size()));
@@ -55,9 +56,11 @@ void PutConfig(ByteWriter& w, const WfnnConfig& c) {
   w.Put<int32_t>(c.publish_every);
   w.Put<int32_t>(c.target_sync_every);
   w.Put<uint64_t>(c.seed);
+  w.PutString(WfnnOptimizerName(c.optimizer));
+  w.Put<double>(c.td_error_clip);
 }
 
-WfnnConfig GetConfig(ByteReader& r) {
+WfnnConfig GetConfig(ByteReader& r, uint32_t version) {
   WfnnConfig c;
   c.state_size = r.Get<int32_t>("config.state_size");
   c.action_size = r.Get<int32_t>("config.action_size");
@@ -86,6 +89,16 @@ WfnnConfig GetConfig(ByteReader& r) {
   c.publish_every = r.Get<int32_t>("config.publish_every");
   c.target_sync_every = r.Get<int32_t>("config.target_sync_every");
   c.seed = r.Get<uint64_t>("config.seed");
+  if (version == kFormatBeforeOptimizer) return c;
+  const std::string optimizer = r.GetString("config.optimizer");
+  if (optimizer == "sgd") {
+    c.optimizer = WfnnOptimizer::kSgd;
+  } else if (optimizer == "adam") {
+    c.optimizer = WfnnOptimizer::kAdam;
+  } else {
+    r.Fail("config.optimizer is '" + optimizer + "', accepted values are: sgd, adam");
+  }
+  c.td_error_clip = r.Get<double>("config.td_error_clip");
   return c;
 }
 
@@ -162,8 +175,15 @@ std::string WfnnLearner::Serialize() const {
   PutNetwork(w, *acting_);
   PutNetwork(w, target_net_);
   w.Put<uint32_t>(version_.load());
-  w.PutString(kOptimiser);
-  w.Put<uint64_t>(0);  // plain SGD keeps no optimiser state
+  w.PutString(WfnnOptimizerName(config_.optimizer));
+  if (config_.optimizer == WfnnOptimizer::kAdam) {
+    w.Put<uint64_t>(static_cast<uint64_t>(1 + 2 * adam_.Size()));
+    w.Put<double>(static_cast<double>(adam_.StepCount()));
+    PutDoubles(w, adam_.FirstMoment());
+    PutDoubles(w, adam_.SecondMoment());
+  } else {
+    w.Put<uint64_t>(0);  // plain SGD keeps no optimiser state
+  }
   w.Put<uint64_t>(updates_);
   w.Put<int32_t>(since_publish_);
   w.Put<uint64_t>(rejected_);
@@ -196,9 +216,10 @@ std::unique_ptr<WfnnLearner> WfnnLearner::Deserialize(const std::string& bytes) 
   }
   r.GetRaw(kMagicSize, "magic");
   const auto version = r.Get<uint32_t>("format version");
-  if (version != kWfnnFormatVersion) {
+  if (version != kWfnnFormatVersion && version != kFormatBeforeOptimizer) {
     r.Fail("format version " + std::to_string(version) + " is not supported (this build reads " +
-           std::to_string(kWfnnFormatVersion) + ")");
+           std::to_string(kFormatBeforeOptimizer) + " and " + std::to_string(kWfnnFormatVersion) +
+           ")");
   }
   const auto total = r.Get<uint64_t>("total size");
   if (total != bytes.size()) {
@@ -217,7 +238,7 @@ std::unique_ptr<WfnnLearner> WfnnLearner::Deserialize(const std::string& bytes) 
 
   const auto state_size = r.Get<int32_t>("state size");
   const auto action_size = r.Get<int32_t>("action size");
-  const WfnnConfig config = GetConfig(r);
+  const WfnnConfig config = GetConfig(r, version);
   if (config.state_size != state_size || config.action_size != action_size) {
     r.Fail("header sizes " + std::to_string(state_size) + "/" + std::to_string(action_size) +
            " disagree with the config's " + std::to_string(config.state_size) + "/" +
@@ -233,13 +254,30 @@ std::unique_ptr<WfnnLearner> WfnnLearner::Deserialize(const std::string& bytes) 
   learner->target_net_ = GetNetwork(r, "target network", learner->q_, config.hidden);
   learner->version_.store(r.Get<uint32_t>("acting version"));
   const std::string optimiser = r.GetString("optimiser");
-  if (optimiser != kOptimiser) {
-    r.Fail("optimiser is '" + optimiser + "', this build has '" + std::string(kOptimiser) + "'");
+  if (optimiser != WfnnOptimizerName(config.optimizer)) {
+    r.Fail("optimiser is '" + optimiser + "', the config's is '" +
+           WfnnOptimizerName(config.optimizer) + "'");
   }
   const auto optimiser_state = r.Get<uint64_t>("optimiser state size");
-  if (optimiser_state != 0)
-    r.Fail("plain SGD has no optimiser state, found " + std::to_string(optimiser_state) +
-           " values");
+  if (config.optimizer == WfnnOptimizer::kSgd) {
+    if (optimiser_state != 0)
+      r.Fail("plain SGD has no optimiser state, found " + std::to_string(optimiser_state) +
+             " values");
+  } else {
+    const auto parameters = learner->learner_net_.ParameterCount();
+    if (optimiser_state != static_cast<uint64_t>(1 + 2 * parameters)) {
+      r.Fail("adam state has " + std::to_string(optimiser_state) + " values, expected " +
+             std::to_string(1 + 2 * parameters) + " (step count, m and v per parameter)");
+    }
+    const double steps = r.Get<double>("adam step count");
+    const Eigen::VectorXd m = GetDoubles(r, static_cast<int>(parameters), "adam m");
+    const Eigen::VectorXd v = GetDoubles(r, static_cast<int>(parameters), "adam v");
+    try {
+      learner->adam_.Restore(static_cast<int64_t>(steps), m, v);
+    } catch (const std::invalid_argument& e) {
+      r.Fail(std::string("adam state: ") + e.what());
+    }
+  }
   learner->updates_ = r.Get<uint64_t>("update count");
   learner->since_publish_ = r.Get<int32_t>("updates since publish");
   if (learner->since_publish_ < 0 || learner->since_publish_ >= config.publish_every) {

@@ -12,6 +12,10 @@ std::string WfnnUpdateName(WfnnUpdate update) {
   return update == WfnnUpdate::kAdvantage ? "advantage" : "q";
 }
 
+std::string WfnnOptimizerName(WfnnOptimizer optimizer) {
+  return optimizer == WfnnOptimizer::kAdam ? "adam" : "sgd";
+}
+
 WfnnUpdate ParseWfnnUpdate(const std::string& name) {
   if (name == "q") return WfnnUpdate::kQ;
   if (name == "advantage") return WfnnUpdate::kAdvantage;
@@ -78,6 +82,8 @@ std::vector<std::string> ValidateWfnnConfig(const WfnnConfig& c) {
   need(c.publish_every >= 1, "publish_every must be >= 1, got " + std::to_string(c.publish_every));
   need(c.target_sync_every >= 0,
        "target_sync_every must be >= 0, got " + std::to_string(c.target_sync_every));
+  need(finite(c.td_error_clip) && c.td_error_clip >= 0.0,
+       "td_error_clip must be >= 0 (0: no clipping), got " + std::to_string(c.td_error_clip));
   return problems;
 }
 

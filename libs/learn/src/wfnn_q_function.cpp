@@ -23,7 +23,8 @@ WfnnQFunction::WfnnQFunction(const WfnnConfig& config)
       inv_scale_(Eigen::RowVectorXd::Ones(config.state_size)),
       mid_(config.action_size),
       half_range_(config.action_size),
-      fit_{config.smoothing, config.epsilon} {
+      fit_{config.smoothing, config.epsilon},
+      td_error_clip_(config.td_error_clip) {
   for (int i = 0; i < state_size_; ++i) {
     if (!config.state_offset.empty()) offset_[i] = config.state_offset[static_cast<size_t>(i)];
     if (!config.state_scale.empty())
@@ -134,7 +135,9 @@ double WfnnQFunction::TdLoss(const Mlp& net, const WfnnForward& forward,
                              MlpGradients* gradients) const {
   const WireFitEvaluation e =
       WireFitEvaluate(forward.wires.actions, forward.wires.values, NormaliseAction(action), fit_);
-  const double error = e.value - target;  // dLoss/dQ
+  const double raw_error = e.value - target;
+  const bool clipped = td_error_clip_ > 0.0 && std::abs(raw_error) > td_error_clip_;
+  const double error = clipped ? std::copysign(td_error_clip_, raw_error) : raw_error;  // dLoss/dQ
   if (gradients != nullptr) {
     Matrix output_grad(1, OutputSize());
     for (int i = 0; i < wires_; ++i) {
@@ -147,6 +150,7 @@ double WfnnQFunction::TdLoss(const Mlp& net, const WfnnForward& forward,
     }
     *gradients = net.Backward(forward.cache, output_grad);
   }
+  if (clipped) return td_error_clip_ * (std::abs(raw_error) - 0.5 * td_error_clip_);
   return 0.5 * error * error;
 }
 

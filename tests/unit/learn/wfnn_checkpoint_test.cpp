@@ -88,6 +88,45 @@ TEST(WfnnCheckpoint, RoundTripIsBitForBitAndContinuesIdentically) {
   EXPECT_EQ(original->Serialize(), restored->Serialize());
 }
 
+TEST(WfnnCheckpoint, AdamStateAndTheClipRoundTripAndTrainingContinuesIdentically) {
+  WfnnConfig config;
+  config.optimizer = WfnnOptimizer::kAdam;
+  config.learning_rate = 0.001;
+  config.td_error_clip = 2.0;
+  const auto original = TrainedLearner(config);
+  const std::string bytes = original->Serialize();
+  const auto restored = WfnnLearner::Deserialize(bytes);
+  EXPECT_EQ(restored->Serialize(), bytes);
+  EXPECT_EQ(restored->Config().optimizer, WfnnOptimizer::kAdam);
+  EXPECT_EQ(restored->Config().td_error_clip, 2.0);
+  original->TrainSteps(200);
+  restored->TrainSteps(200);
+  ExpectSameState(*original, *restored);  // only if Adam's moments and step count came back
+}
+
+// Checkpoints written before the optimizer and clip keys (format 1) still load, as plain SGD
+// without clipping. Format 1 is format 2 without the config's last two fields.
+TEST(WfnnCheckpoint, AFormatOneCheckpointLoadsAsPlainSgd) {
+  const auto original = TrainedLearner();
+  const std::string v2 = original->Serialize();
+  const std::string sgd_field = std::string("\x03\0\0\0sgd", 7);
+  const std::size_t at = v2.find(sgd_field);  // the config's optimizer comes first
+  ASSERT_NE(at, std::string::npos);
+  std::string v1 = v2;
+  v1.erase(at, sgd_field.size() + sizeof(double));
+  const uint32_t one = 1;
+  std::memcpy(v1.data() + 12, &one, sizeof(one));
+  const uint64_t total = v1.size();
+  std::memcpy(v1.data() + 16, &total, sizeof(total));
+  const uint64_t hash = codec::Fnv1a64(std::string_view(v1.data(), v1.size() - 8));
+  std::memcpy(v1.data() + v1.size() - 8, &hash, sizeof(hash));
+  const auto restored = WfnnLearner::Deserialize(v1);
+  EXPECT_EQ(restored->Config().optimizer, WfnnOptimizer::kSgd);
+  EXPECT_EQ(restored->Config().td_error_clip, 0.0);
+  ExpectSameState(*original, *restored);
+  EXPECT_EQ(restored->Serialize(), v2);
+}
+
 TEST(WfnnCheckpoint, KeepsTheExplorationSwitch) {
   WfnnLearner learner;
   learner.SetExploration(false);

@@ -74,6 +74,10 @@ TEST(WfnnConfig, DefaultsAreValidAndProblemsAreAllReported) {
   EXPECT_EQ(ParseWfnnUpdate("advantage"), WfnnUpdate::kAdvantage);
   EXPECT_EQ(ParseWfnnUpdate(WfnnUpdateName(WfnnUpdate::kQ)), WfnnUpdate::kQ);
   EXPECT_THROW(ParseWfnnUpdate("sarsa"), core::UsageError);
+  WfnnConfig negative_clip;
+  negative_clip.td_error_clip = -1.0;
+  ASSERT_EQ(ValidateWfnnConfig(negative_clip).size(), 1u);
+  EXPECT_NE(ValidateWfnnConfig(negative_clip)[0].find("td_error_clip"), std::string::npos);
 }
 
 TEST(WfnnQFunction, ScalesStatesAndMapsActionsIntoBounds) {
@@ -124,6 +128,44 @@ TEST(WfnnQFunction, TdLossGradientMatchesFiniteDifferencesThroughTheWireFitter) 
     net.SetParameters(p0);
     EXPECT_LT(worst, 1e-5) << "trial " << trial;
   }
+}
+
+TEST(WfnnQFunction, ClippedTdErrorIsTheHuberLossAndItsGradientMatchesFiniteDifferences) {
+  WfnnConfig config = SmallConfig();
+  config.td_error_clip = 0.5;
+  const WfnnQFunction clipped(config);
+  const WfnnQFunction plain(SmallConfig());
+  std::mt19937_64 rng(78);
+  Mlp net = clipped.MakeNetwork(rng);
+  const Eigen::VectorXd obs = RandomVec(3, rng, 2.0);
+  const Eigen::VectorXd action = Vec({0.3, 1.0});
+  const double q = clipped.Value(net, obs, action);
+  // Within the clip: the squared error, as without it.
+  EXPECT_DOUBLE_EQ(clipped.TdLoss(net, obs, action, q + 0.2, nullptr), 0.5 * 0.2 * 0.2);
+  // Beyond it: c (|e| - c / 2), and the gradient is the plain one scaled by c / |e|.
+  const double target = q - 3.0;
+  EXPECT_NEAR(clipped.TdLoss(net, obs, action, target, nullptr), 0.5 * (3.0 - 0.25), 1e-12);
+  MlpGradients g_clipped;
+  MlpGradients g_plain;
+  clipped.TdLoss(net, obs, action, target, &g_clipped);
+  plain.TdLoss(net, obs, action, target, &g_plain);
+  EXPECT_NEAR((g_clipped.Flatten() - g_plain.Flatten() * (0.5 / 3.0)).norm(), 0.0, 1e-12);
+  const Eigen::VectorXd p0 = net.Parameters();
+  const Eigen::VectorXd analytic = g_clipped.Flatten();
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < p0.size(); ++i) {
+    Eigen::VectorXd p = p0;
+    p[i] += 1e-6;
+    net.SetParameters(p);
+    const double up = clipped.TdLoss(net, obs, action, target, nullptr);
+    p[i] -= 2e-6;
+    net.SetParameters(p);
+    const double down = clipped.TdLoss(net, obs, action, target, nullptr);
+    const double numeric = (up - down) / 2e-6;
+    worst = std::max(worst, std::abs(numeric - analytic[i]) /
+                                std::max(std::abs(numeric) + std::abs(analytic[i]), 1e-7));
+  }
+  EXPECT_LT(worst, 1e-5);
 }
 
 TEST(WfnnTarget, QAndAdvantageFormulasOnAHandComputedExample) {
@@ -300,6 +342,43 @@ TEST(WfnnLearner, QLearningFindsTheOptimumOfATinyProblem) {
   RecordProperty("untrained_mean_abs_x_plus_u", std::to_string(untrained));
   RecordProperty("trained_mean_abs_x_plus_u", std::to_string(trained));
   std::printf("tiny problem: mean |x + u*| untrained %.3f, trained %.3f\n", untrained, trained);
+  EXPECT_GT(untrained, 0.3);
+  EXPECT_LT(trained, 0.1);
+}
+
+// Adam takes the same TD gradients as SGD and learns the tiny problem too, with a tenth of
+// SGD's updates.
+TEST(WfnnLearner, AdamLearnsTheTinyProblem) {
+  WfnnConfig config;
+  config.state_size = 1;
+  config.action_size = 1;
+  config.action_low = {-1.0};
+  config.action_high = {1.0};
+  config.state_offset = {};
+  config.state_scale = {};
+  config.wires = 5;
+  config.hidden = 12;
+  config.gamma = 0.5;
+  config.learning_rate = 0.001;
+  config.optimizer = WfnnOptimizer::kAdam;
+  config.seed = 3;
+  WfnnLearner learner(config);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int i = 0; i < 3000; ++i) {
+    const double x = unit(rng);
+    const double u = unit(rng);
+    learner.Add(Vec({x}), Vec({u}), -std::abs(x + u), Vec({unit(rng)}), false);
+  }
+  Matrix xs(21, 1);
+  for (int i = 0; i <= 20; ++i) xs(i, 0) = -0.9 + 1.8 * i / 20.0;
+  learner.Publish();
+  const double untrained = (learner.GreedyActions(xs) + xs).cwiseAbs().mean();
+  learner.TrainSteps(6000);
+  learner.Publish();
+  const double trained = (learner.GreedyActions(xs) + xs).cwiseAbs().mean();
+  std::printf("tiny problem, adam: mean |x + u*| untrained %.3f, trained %.3f\n", untrained,
+              trained);
   EXPECT_GT(untrained, 0.3);
   EXPECT_LT(trained, 0.1);
 }

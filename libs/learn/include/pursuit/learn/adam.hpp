@@ -37,6 +37,9 @@ class AdamT {
   const Vector& SecondMoment() const { return v_; }
   const AdamConfig& Config() const { return config_; }
   void Reset();
+  // Sets a state kept elsewhere (the WFNN checkpoint's f64s); throws std::invalid_argument for a
+  // negative step count or moments of another size than Size().
+  void Restore(int64_t steps, const Vector& m, const Vector& v);
 
   // Binary state (t, m, v); Deserialize checks the size matches and throws core::UsageError.
   void Serialize(std::ostream& out) const;

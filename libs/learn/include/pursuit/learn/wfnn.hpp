@@ -23,9 +23,11 @@
 //
 // Checkpoint format (Serialize/Deserialize, little-endian binary, version kWfnnFormatVersion):
 //   "pursuit-wfnn" | u32 format version | u64 total bytes | str algorithm "wfnn" |
-//   i32 state size | i32 action size | config (every WfnnConfig field, in declaration order) |
+//   i32 state size | i32 action size | config (every WfnnConfig field, in declaration order;
+//   version 1, before optimizer and td_error_clip, is read with sgd and no clipping) |
 //   networks: learner, acting, target (i32 inputs, hidden, outputs, u64 count, f64 parameters) |
-//   u32 acting version | str optimiser "sgd" | u64 optimiser state count (0) + f64s |
+//   u32 acting version | str optimiser "sgd" or "adam" | u64 optimiser state count + f64s
+//   (sgd: none; adam: its step count, then m and v per parameter) |
 //   u64 update count | i32 updates since publish | u64 rejected transitions |
 //   str train RNG, str exploration RNG (std::mt19937_64 text) | u8 exploration on |
 //   replay: u64 capacity, u64 next slot, u64 size, transitions in storage order
@@ -42,6 +44,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pursuit/learn/adam.hpp"
 #include "pursuit/learn/mlp.hpp"
 #include "pursuit/learn/policy.hpp"
 #include "pursuit/learn/replay_buffer.hpp"
@@ -52,7 +55,7 @@ namespace pursuit::learn {
 
 inline constexpr std::string_view kWfnnAlgorithm = "wfnn";
 inline constexpr std::string_view kWfnnMagic = "pursuit-wfnn";
-inline constexpr uint32_t kWfnnFormatVersion = 1;
+inline constexpr uint32_t kWfnnFormatVersion = 2;
 
 struct WfnnTrainStats {
   int updates = 0;         // SGD updates done (0 when the replay buffer is empty)
@@ -130,6 +133,7 @@ class WfnnLearner final : public Policy {
   void ExploreRow(Matrix& actions, Eigen::Index r, std::mt19937_64& rng,
                   std::normal_distribution<double>& noise) const;
   void UpdateLocked(const ReplayTransition& t, WfnnTrainStats& stats);
+  void StepWeightsLocked(const MlpGradients& gradients);
   void PublishLocked();
 
   const WfnnConfig config_;
@@ -139,6 +143,7 @@ class WfnnLearner final : public Policy {
   mutable std::mutex learn_mutex_;
   Mlp learner_net_;
   Mlp target_net_;
+  Adam adam_;  // sized to the network with optimizer adam, else empty
   std::mt19937_64 train_rng_;
   uint64_t updates_ = 0;
   int since_publish_ = 0;

@@ -17,6 +17,16 @@ enum class WfnnUpdate {
   kAdvantage,  // seed 001 eq. (3): (r + gamma max A(x'))/k + (1 - 1/k) max_u A(x, u)
 };
 
+// How the TD gradient moves the weights.
+enum class WfnnOptimizer {
+  kSgd,   // the seeds' constant-step incremental backpropagation
+  kAdam,  // Adam (adam.hpp), its step size = learning_rate; per-weight scales damp the updates
+          // of weights whose gradients swing (docs/results/mobile.md, the servo study)
+};
+
+// "sgd" | "adam" (the names a YAML `optimizer:` key takes).
+std::string WfnnOptimizerName(WfnnOptimizer optimizer);
+
 // "q" | "advantage" (the names a YAML `update:` key takes).
 std::string WfnnUpdateName(WfnnUpdate update);
 // Throws core::UsageError naming the accepted values for an unknown name.
@@ -85,6 +95,12 @@ struct WfnnConfig {
   int target_sync_every = 0;
 
   uint64_t seed = 1;  // weights init, replay sampling and exploration noise
+
+  WfnnOptimizer optimizer = WfnnOptimizer::kSgd;
+  // 0: the squared TD error (the seeds). c > 0: the Huber loss, whose gradient is the TD error
+  // clipped to [-c, c], so that one large error (a lost-target penalty) cannot throw the weights
+  // far in one step.
+  double td_error_clip = 0.0;
 
   // k of eq. (3).
   double AdvantageK() const { return advantage_k_per_second * control_period_s; }

@@ -81,7 +81,8 @@ class WfnnQFunction {
   double Value(const Mlp& net, const Eigen::VectorXd& observation,
                const Eigen::VectorXd& action) const;
 
-  // 0.5 (target - Q(x, u))^2 for the forward pass `forward` of `net` and a physical `action`;
+  // 0.5 (target - Q(x, u))^2 for the forward pass `forward` of `net` and a physical `action`
+  // (the Huber loss with td_error_clip c > 0: beyond |error| = c it grows as c |error|);
   // when `gradients` is not null it receives the loss's gradient with respect to the parameters
   // of `net` (target held fixed).
   double TdLoss(const Mlp& net, const WfnnForward& forward, const Eigen::VectorXd& action,
@@ -103,6 +104,7 @@ class WfnnQFunction {
   Eigen::VectorXd mid_;
   Eigen::VectorXd half_range_;
   WireFitParams fit_;
+  double td_error_clip_;  // 0: none
 };
 
 }  // namespace pursuit::learn
