@@ -3,7 +3,8 @@ add_library(pursuit_coord
   src/transition_assembler.cpp
   src/run_directory.cpp
   src/transition_ledger.cpp
-  src/run_ledger.cpp)
+  src/run_ledger.cpp
+  src/best_checkpoint.cpp)
 add_library(pursuit::coord ALIAS pursuit_coord)
 target_include_directories(pursuit_coord PUBLIC include)
 target_link_libraries(pursuit_coord

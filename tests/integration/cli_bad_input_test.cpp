@@ -154,6 +154,16 @@ TEST(CliBadInput, EvalEveryNeedsAWfnnRun) {
       << r.output;
 }
 
+TEST(CliBadInput, KeepBestNeedsEvaluationsDuringTraining) {
+  const auto r = Train(SourceDir() + "/deploy/experiments/head-swing-wfnn.yaml",
+                       "--set eval.every=0 --set eval.keep_best=true");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("eval.keep_best: choosing the best checkpoint needs evaluations during "
+                          "training; set eval.every"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(CliBadInput, SyncReplayNeedsAWfnnRun) {
   const auto r =
       Train(SourceDir() + "/deploy/experiments/head-tpm.yaml", "--set train.sync_replay=true");

@@ -1,11 +1,14 @@
 // The mobile robot (seed 001) through the real services over DDS: the hard-wired servo reaches
 // its targets, the traced episode's path is plotted and its camera view filmed; both behaviours
 // of a WFNN team learn side by side from the pooled experience, with and without sharing; bad
-// mobile scenarios are refused before any episode, naming the file, line and key. Domains 226,
-// 227, 166 and 167.
+// mobile scenarios are refused before any episode, naming the file, line and key; eval.keep_best
+// evaluates the best checkpoint of held-out episodes. Domains 226, 227, 166, 167 and 187.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "test_support.hpp"
 
@@ -82,6 +85,42 @@ TEST(Mobile, WithoutSharingEachBehaviourLearnsOnlyFromTheStepsItActed) {
 
 // `pursuit train` of an experiment whose mobile/servo scenario has `scenario_yaml` (indented
 // under it); returns the experiment's path in `path`.
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// 12 servo episodes, evaluated on 4 held-out episodes after every 4th: the final evaluation runs
+// the point with the highest success rate (the later one of a tie), copied to best.learner.
+TEST(Mobile, KeepBestRunsTheFinalEvaluationOnTheBestCheckpointOfHeldOutEpisodes) {
+  const std::string dir = FreshDir("mobile-keep-best");
+  const auto r = RunCommand(
+      Bin("pursuit") + " train " + SourceDir() + "/deploy/experiments/mobile-servo.yaml --out " +
+      dir + " --domain 187 --set train.episodes=12 --set eval.every=4 --set eval.episodes=4 " +
+      "--set eval.policies=[wfnn] --set eval.keep_best=true");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = ReadJson(dir + "/report.json");
+  const auto& points = report["eval_curve"]["points"];
+  ASSERT_EQ(points.size(), 3U) << points.dump(1);
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (points[i]["result"]["success_mean"] >= points[best]["result"]["success_mean"]) best = i;
+  }
+  const auto& chosen = report["best_checkpoint"];
+  ASSERT_TRUE(chosen.is_object()) << report.dump(1);
+  EXPECT_EQ(chosen["episodes"], points[best]["episodes"]);
+  EXPECT_EQ(chosen["score"], points[best]["result"]["success_mean"]);
+  EXPECT_EQ(chosen["path"], dir + "/best.learner");
+  // best.learner is that point's checkpoint, byte for byte (the store still has all three).
+  const std::string evaluated = points[best]["result"]["policy"];
+  ASSERT_TRUE(std::filesystem::exists(evaluated)) << evaluated;
+  EXPECT_EQ(Bytes(dir + "/best.learner"), Bytes(evaluated));
+  // The points ran held-out episodes: not the final evaluation's.
+  EXPECT_NE(points[0]["result"]["seed"], report["eval"]["mobile/servo"]["seed"]);
+}
+
 CommandResult TrainServoWith(const std::string& name, const std::string& scenario_yaml,
                              std::string& path) {
   path = WriteFile(FreshDir(name) + "/bad.yaml",

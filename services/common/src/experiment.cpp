@@ -156,7 +156,7 @@ void ReadTrain(const core::ConfigNode& train, Experiment& e) {
 
 void ReadEval(const core::ConfigNode& eval, Experiment& e) {
   eval.RejectUnknownKeys({"scenarios", "policies", "episodes", "repeats", "every",
-                          "curve_scenario"});
+                          "curve_scenario", "keep_best"});
   // Default: every scenario of the training scenario's robot.
   if (const auto* robot = robots::Robots().FindForScenario(e.train.scenario)) {
     e.eval.scenarios = robot->Scenarios();
@@ -174,6 +174,12 @@ void ReadEval(const core::ConfigNode& eval, Experiment& e) {
     eval.Problems().Add(eval.Where("every") + ": evaluating during training needs checkpoints " +
                         "mid-run, which " + ReplayingLearners() + " runs write; this run trains " +
                         e.train.behaviour + " (use 0)");
+  }
+  e.eval.keep_best = eval.GetBool("keep_best", e.eval.keep_best);
+  if (e.eval.keep_best && e.eval.every == 0) {
+    eval.Problems().Add(eval.Where("keep_best") +
+                        ": choosing the best checkpoint needs evaluations during training; set "
+                        "eval.every to N > 0 episodes");
   }
 }
 

@@ -167,7 +167,14 @@ void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
   }
   if (report.contains("eval_curve")) WriteEvalCurve(run, report["eval_curve"], md);
   if (report.contains("eval_by_policy")) {
-    md << "## Evaluation\n\n```\n" << FormatEvalTable(report["eval_by_policy"]) << "```\n\n";
+    md << "## Evaluation\n\n";
+    if (report.contains("best_checkpoint") && report["best_checkpoint"].is_object()) {
+      const auto& best = report["best_checkpoint"];
+      md << "The trained behaviour is evaluated from its best checkpoint (eval.keep_best): the one "
+         << "after " << best.value("episodes", 0) << " episodes, success "
+         << FormatMetric(best["score"]) << " on the held-out episodes of the curve.\n\n";
+    }
+    md << "```\n" << FormatEvalTable(report["eval_by_policy"]) << "```\n\n";
     for (const auto& [policy, scenarios] : report["eval_by_policy"].items()) {
       for (const auto& [scenario, r] : scenarios.items()) {
         if (!r.contains("trace") || r["trace"].is_null()) continue;

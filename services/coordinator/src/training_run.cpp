@@ -58,7 +58,8 @@ TrainingRun::TrainingRun(transport::Participant& participant, const Experiment& 
       bar_(streaming_ ? "train (ppo iterations)" : "train",
            streaming_ ? experiment.learner.ppo_iterations : episode_count_),
       metrics_(run, streaming_),
-      eval_curve_(participant, id_ + "-curve", experiment, wall_, stop) {}
+      eval_curve_(participant, id_ + "-curve", experiment, wall_, stop,
+                  run.File("best.learner")) {}
 
 nlohmann::json TrainingRun::Run() {
   WaitForPeers();
@@ -388,8 +389,11 @@ nlohmann::json TrainingRun::Report(double train_s) {
   if (sync_replay_) report.AddSyncReplay(checkpoints_.get());
   if (learning_) report.AddCheckpoints(*checkpoints_, run_.File("checkpoints"));
   if (options_.resume) report.AddResume(resumed_, tally_, runner_->Counters());
+  // eval.keep_best: the best-scoring checkpoint of the periodic evaluations, else the last one.
+  const std::string best = experiment_.eval.keep_best ? eval_curve_.BestCheckpointPath() : "";
+  if (experiment_.eval.keep_best) report.AddBestCheckpoint(eval_curve_.BestCheckpointJson());
   EnterPhase("final evaluation");
-  report.Evaluate(participant_, id_ + "-eval", checkpoint, stop_);
+  report.Evaluate(participant_, id_ + "-eval", best.empty() ? checkpoint : best, stop_);
   EnterPhase("report");
   if (!stopped_in_.empty()) report.SetInterrupted(stopped_in_);
   return report.Write(run_, wall_.Seconds(), options_.restarted_services, metrics_.Curve());

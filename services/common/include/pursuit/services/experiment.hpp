@@ -41,6 +41,11 @@ struct EvalSection {
   // The scenario those evaluations run (eval.curve_scenario; empty: the training scenario). A
   // mobile/forage run is evaluated on mobile/servo, where servoing is measured.
   std::string curve_scenario;
+  // true: those evaluations run held-out episodes (seeds of their own, not the final
+  // evaluation's), and the final evaluation runs the checkpoint that scored the highest success
+  // rate there (a tie: the later one), kept as <run>/best.learner; report.json's best_checkpoint
+  // says which (docs/running.md).
+  bool keep_best = false;
 };
 
 struct ServicesSection {

@@ -43,8 +43,10 @@ class ReportBuilder {
   // This session's resume (`resumed`, CheckpointClient::Restore's) and every resume of the run.
   void AddResume(nlohmann::json resumed, const TrainingTally& tally,
                  const RunnerCounters& counters);
-  // The eval section; `checkpoint`: the trained behaviour's last one (empty: none). A stop ends
-  // it at once; the evaluations done before stay.
+  // eval.keep_best: which checkpoint the final evaluation runs (null: none scored, the last).
+  void AddBestCheckpoint(const nlohmann::json& best) { report_["best_checkpoint"] = best; }
+  // The eval section; `checkpoint`: the trained behaviour's checkpoint to evaluate (the last one,
+  // or eval.keep_best's; empty: none). A stop ends it at once; the evaluations done before stay.
   void Evaluate(transport::Participant& participant, const std::string& client_id,
                 const std::string& checkpoint, const std::atomic<bool>& stop);
   // The run was stopped (SIGINT/SIGTERM) in `phase` (start-up, training, last checkpoint, final
