@@ -4,7 +4,6 @@
 // and what the tracker holds: on mobile/forage (hard-wired forage), how many tracked frames are on
 // one of the layout's small objects rather than a pillar, the pot or a wall's end.
 //   pursuit_mobile_perception_bench [--episodes N] [--scenario mobile/forage]
-//                                   [--above-carpet-frac F]
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -29,9 +28,6 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario, "mobile/servo (hard-wired servo) or mobile/forage "
                                          "(hard-wired forage)")
       ->check(CLI::IsMember({"mobile/servo", "mobile/forage"}));
-  app.add_option("--above-carpet-frac", vision.above_carpet_frac,
-                 "a tracked target needs this fraction of carpet above it (0: off)")
-      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
   const auto config = robots::mobile::BuildMobileScenario(scenario, "", "bench");
   sim::MobileEnv env(config);
@@ -80,8 +76,8 @@ int main(int argc, char** argv) {
     } while (!out.terminated && !out.truncated);
     for (const auto& [n, v] : env.GroundTruth()) reached += n == "reached" ? v : 0.0;
   }
-  std::printf("%s, above_carpet_frac %.2f: frames %ld (%ld tracking, %ld of them on an object)\n",
-              scenario.c_str(), vision.above_carpet_frac, frames, tracked, on_object);
+  std::printf("%s: frames %ld (%ld tracking, %ld of them on an object)\n", scenario.c_str(),
+              frames, tracked, on_object);
   if (scenario == "mobile/forage") std::printf("objects reached: %.0f\n", reached);
   std::printf("perception per frame: %.0f us (grid + tracking), %.0f SAD 8x8 correlations\n",
               1e6 * perceive_s / frames, static_cast<double>(correlations) / frames);

@@ -46,7 +46,7 @@ bool MobileFeatureExtractor::StillAnObject(const cv::Mat& bgr, double u, double 
   // patch is mostly carpet. A wall's or a pillar's edge, where a template drifts once its object
   // has left the view, is not.
   const int ring = side / 2 + config_.surround_px;
-  int carpet_px = 0, ring_px = 0, top_carpet_px = 0, top_px = 0;
+  int carpet_px = 0, ring_px = 0;
   for (int dy = -ring; dy <= ring; ++dy) {
     for (int dx = -ring; dx <= ring; ++dx) {
       if (std::abs(dx) != ring && std::abs(dy) != ring) continue;
@@ -55,20 +55,11 @@ bool MobileFeatureExtractor::StillAnObject(const cv::Mat& bgr, double u, double 
       const auto& p = bgr.at<cv::Vec3b>(y, x);
       double d = 0;
       for (int k = 0; k < 3; ++k) d += std::abs(p[k] - carpet[k]);
-      const bool is_carpet = d <= config_.object_contrast;
       ++ring_px;
-      carpet_px += is_carpet ? 1 : 0;
-      if (dy == -ring) {
-        ++top_px;
-        top_carpet_px += is_carpet ? 1 : 0;
-      }
+      carpet_px += d <= config_.object_contrast ? 1 : 0;
     }
   }
   if (ring_px == 0 || carpet_px < config_.surround_carpet_frac * ring_px) return false;
-  // Something standing up (a pillar, the pot, a wall's end) continues through the top side. At the
-  // image's top edge the top side is outside the image and there is nothing to test: refusing
-  // such targets too halved the tracked frames but reached fewer objects (docs/results/mobile.md).
-  if (top_px > 0 && top_carpet_px < config_.above_carpet_frac * top_px) return false;
   const int x0 = std::clamp(static_cast<int>(std::lround(u - (side - 1) / 2.0)), 0, bgr.cols - side);
   const int y0 = std::clamp(static_cast<int>(std::lround(v - (side - 1) / 2.0)), 0, bgr.rows - side);
   for (int y = y0; y < y0 + side; ++y) {

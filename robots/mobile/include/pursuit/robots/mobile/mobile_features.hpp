@@ -28,11 +28,6 @@ struct MobileFeatureConfig {
   // fraction carpet ("surrounded by carpet"; a pillar's or a wall's edge is about half).
   int surround_px = 6;
   double surround_carpet_frac = 0.75;
-  // ... and while the top side of that ring is at least this fraction carpet. The layout's small
-  // objects lie on the carpet, so carpet shows above them; a pillar, the plant pot and a wall's
-  // end stand up through the ring's top side (docs/results/mobile.md, "What forage tracks").
-  // 0 turns the test off.
-  double above_carpet_frac = 0.9;
 };
 
 struct MobileFeatures {
@@ -53,7 +48,6 @@ class MobileFeatureExtractor {
   const MobileFeatureConfig& Config() const { return config_; }
 
  private:
-  // Whether the patch at (u, v) is an object on the carpet: surrounded by carpet, carpet above it.
   bool StillAnObject(const cv::Mat& bgr, double u, double v) const;
   MobileFeatureConfig config_;
   CarpetGridProcessor grid_;
