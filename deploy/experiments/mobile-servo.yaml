@@ -4,8 +4,10 @@
 # The servo state is Table 2's: x, y, dx, dy, t, r (learner.wfnn.inputs picks them out of the
 # robot's shared 44-value observation); its reward and termination are read from that
 # observation by the servo view (learner.wfnn.reward: servo). The settings are the best found
-# (run L of docs/results/mobile.md): seed 1 is adequate (success 1.0) after 60 episodes and ends
-# at 0.65; it does not hold, and seeds 2 and 3 learn little.
+# (run L of docs/results/mobile.md). The learner finds servoing and loses it again, so the final
+# evaluation runs the checkpoint that did best on the held-out episodes of the periodic
+# evaluations (eval.keep_best): over seeds 1-5, final success 1.0, 0.55, 0.5, 0.15, 0.15 (the
+# last checkpoint: 0.65, 0.55, 0, 0.05, 0).
 name: mobile-servo
 seed: 1
 train:
@@ -20,6 +22,7 @@ eval:
   episodes: 20
   repeats: 1
   every: 20
+  keep_best: true
 services:
   simulators: 2
   slots: 2

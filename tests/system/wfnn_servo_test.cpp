@@ -3,8 +3,10 @@
 // the experiment's training its frozen checkpoint brings more targets, placed anywhere in view,
 // to the goal position within the 12 s episode than the same learner untrained (the same seed's
 // initial weights, no replay update), and sooner on average, failures counted as the episode's
-// 12 s. sync_replay makes the run repeat exactly. Seed 1 gave 0.85 success (2.43 s to goal)
-// against 0.2 (1.55 s, targets that began near the goal) untrained: docs/results/mobile.md.
+// 12 s. The trained servo is the experiment's best checkpoint on held-out episodes
+// (eval.keep_best). sync_replay makes the run repeat exactly. Seed 1 gave 1.0 success (3.56 s to
+// goal) against 0.2 (1.55 s, targets that began near the goal) untrained:
+// docs/results/mobile.md.
 #include <gtest/gtest.h>
 
 #include "../integration/test_support.hpp"
@@ -16,7 +18,7 @@ nlohmann::json ServoRun(const std::string& name, const std::string& sets) {
   const std::string out = FreshDir(name);
   const auto r = RunCommand(Bin("pursuit") + " train " + SourceDir() +
                             "/deploy/experiments/mobile-servo.yaml --out " + out +
-                            " --domain 168 --set eval.every=0 --set eval.policies=[wfnn] " + sets);
+                            " --domain 168 --set eval.policies=[wfnn] " + sets);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return ReadJson(out + "/report.json");
 }
@@ -31,7 +33,9 @@ double MeanTimeToGoal(const nlohmann::json& servo) {
 TEST(WfnnServo, TheTrainedServoReachesTheGoalSoonerAndMoreOftenThanUntrained) {
   const auto trained = ServoRun("wfnn-servo", "");
   const auto untrained =
-      ServoRun("wfnn-servo-untrained", "--set train.episodes=4 --set learner.replay_ratio=0");
+      ServoRun("wfnn-servo-untrained", "--set train.episodes=4 --set learner.replay_ratio=0 "
+                                       "--set eval.every=0 --set eval.keep_best=false");
+  ASSERT_TRUE(trained["best_checkpoint"].is_object()) << trained.dump(1);
   ASSERT_EQ(untrained["checkpoint"]["replay_updates"], 0) << untrained.dump(1);
   ASSERT_GT(trained["checkpoint"]["replay_updates"].get<double>(), 100000) << trained.dump(1);
   const auto& a = trained["eval_by_policy"]["wfnn"]["mobile/servo"];
