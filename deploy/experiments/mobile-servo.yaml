@@ -3,11 +3,12 @@
 # learning off beside the hard-wired servo (calibrated camera model + PD), with the camera aligned.
 # The servo state is Table 2's: x, y, dx, dy, t, r (learner.wfnn.inputs picks them out of the
 # robot's shared 44-value observation); its reward and termination are read from that
-# observation by the servo view (learner.wfnn.reward: servo). The settings are the best found
-# (run L of docs/results/mobile.md). The learner finds servoing and loses it again, so the final
-# evaluation runs the checkpoint that did best on the held-out episodes of the periodic
-# evaluations (eval.keep_best): over seeds 1-5, final success 1.0, 0.55, 0.5, 0.15, 0.15 (the
-# last checkpoint: 0.65, 0.55, 0, 0.05, 0).
+# observation by the servo view (learner.wfnn.reward: servo). Run L's settings of
+# docs/results/mobile.md, trained with Adam and the Huber loss (optimizer: adam, td_error_clip:
+# 1). The learner finds servoing and loses it again, so the final evaluation runs the checkpoint
+# that did best on the held-out episodes of the periodic evaluations (eval.keep_best). Over seeds
+# 1-5 the final success was 1.0, 0.2, 0.2, 0.8, 1.0 (plain SGD: 1.0, 0.55, 0.5, 0.15, 0.15; SGD
+# from the last checkpoint: 0.65, 0.55, 0, 0.05, 0).
 name: mobile-servo
 seed: 1
 train:
@@ -31,4 +32,5 @@ learner:
   min_replay: 200
   wfnn: {wires: 9, hidden: 30, learning_rate: 0.0001, gamma: 0.8, smoothing: 0.01,
          update: advantage, advantage_k_per_second: 3.0, exploration_std: 0.3,
-         target_sync_every: 1000, reward: servo, inputs: [x, y, dx, dy, t, r]}
+         target_sync_every: 1000, optimizer: adam, td_error_clip: 1.0, reward: servo,
+         inputs: [x, y, dx, dy, t, r]}

@@ -1,7 +1,7 @@
 # Benchmarks: run by name, they print their figures (docs/results/*.md quote them).
-add_executable(pursuit_head_pipeline_bench head_pipeline_bench.cpp)
-target_link_libraries(pursuit_head_pipeline_bench PRIVATE pursuit::services pursuit::warnings)
-add_dependencies(pursuit_head_pipeline_bench pursuit)
+add_executable(pursuit_pipeline_bench pipeline_bench.cpp)
+target_link_libraries(pursuit_pipeline_bench PRIVATE pursuit::services pursuit::warnings)
+add_dependencies(pursuit_pipeline_bench pursuit)
 
 # Evaluation soak: the same evaluation request N times in a row to the same services.
 add_executable(pursuit_eval_soak_bench eval_soak_bench.cpp)

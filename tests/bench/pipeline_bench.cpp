@@ -1,31 +1,32 @@
-// Head-env throughput in-process versus through the five-service pipeline, same controller,
-// same episodes; and control-step latency (SensorBatch published -> ActionBatch received at the
-// simulator) p50/p99.
+// Throughput of a scenario in-process versus through the five-service pipeline, the same
+// baseline controller on the same episodes; and control-step latency (SensorBatch published ->
+// ActionBatch received at the simulator) p50/p99.
 //
-//   build/bin/pursuit_head_pipeline_bench [--episodes 16] [--simulators 2] [--slots 2]
+//   build/bin/pursuit_pipeline_bench [--scenario head/swing] [--policy tpm] [--episodes 16]
+//                                    [--simulators 2] [--slots 2]
+//   (the snake: --scenario snake/train --policy gait-steer)
 //
-// In-process: one thread steps envs round-robin: render, track, act (TPM), physics.
+// In-process: one thread steps envs round-robin: render, perceive, act, physics, through the
+// robot's plug-in (the env, feature extractor and baseline the services use).
 // Pipeline: pursuit-simulator x M (S slots each), pursuit-perception and pursuit-learner as
 // separate processes on a private DDS domain, episodes scheduled by the coordinator's runner.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <thread>
 
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/core/seeding.hpp"
-#include "pursuit/robots/head/head_robot.hpp"
-#include "pursuit/robots/head/head_features.hpp"
-#include "pursuit/robots/head/head_scenario.hpp"
+#include "pursuit/robots/registry.hpp"
 #include "pursuit/services/child_process.hpp"
 #include "pursuit/services/coordinator.hpp"
 #include "pursuit/services/episode_runner.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/services/topics.hpp"
-#include "pursuit/robots/head/head_env.hpp"
 #include "local_pipeline.hpp"
 #include "process_cpu.hpp"
 
@@ -33,28 +34,39 @@ namespace {
 
 using namespace pursuit;
 
-constexpr const char* kScenario = "head/swing";
+struct InProcessResult {
+  double steps_per_s = 0.0;
+  long steps = 0;
+};
 
-double InProcessStepsPerSecond(int episodes, int envs, uint64_t run_seed) {
-  const auto config = robots::head::BuildHeadScenario(kScenario, "", "bench");
-  auto policy = robots::head::MakeHeadBaseline("tpm", config);
+InProcessResult InProcess(const std::string& scenario_name, const std::string& policy_name,
+                          int episodes, int envs, uint64_t run_seed) {
+  const robots::Robot* robot = robots::Robots().FindForScenario(scenario_name);
+  if (robot == nullptr) throw std::invalid_argument("unknown scenario " + scenario_name);
+  const auto scenario = robot->Build(scenario_name, "", "bench");
+  auto policy = scenario->MakeBaseline(policy_name);
   struct Slot {
-    std::unique_ptr<sim::HeadEnv> env;
-    perception::HeadFeatureExtractor features{perception::HeadFeatureConfig{}};
+    std::unique_ptr<sim::Env> env;
+    std::unique_ptr<robots::FeatureExtractor> features;
     bool active = false;
   };
   std::vector<Slot> slots(static_cast<size_t>(envs));
-  for (auto& s : slots) s.env = std::make_unique<sim::HeadEnv>(config);
+  for (auto& s : slots) {
+    s.env = scenario->MakeEnv();
+    s.features = robot->MakeFeatureExtractor({});
+  }
   int next_episode = 0;
-  long steps = 0;
+  InProcessResult result;
   const core::Stopwatch watch;
   const auto start_next = [&](Slot& s) {
     if (next_episode >= episodes) return;
     s.env->Reset(core::EpisodeSeed(run_seed, static_cast<uint64_t>(next_episode++)));
-    s.features.Reset();
+    s.features->Reset();
     s.active = true;
   };
   for (auto& s : slots) start_next(s);
+  robots::Features f;
+  std::string error;
   bool any = true;
   while (any) {
     any = false;
@@ -62,19 +74,24 @@ double InProcessStepsPerSecond(int episodes, int envs, uint64_t run_seed) {
       if (!s.active) continue;
       any = true;
       const auto& r = s.env->Reading();
-      const auto f = s.features.Process(r.image);
-      learn::Matrix obs(1, learn::kHeadObservationSize);
-      obs << r.proprioception[0], r.proprioception[1], f.x_px, f.dx_pxps, f.visible ? 1.0 : 0.0;
-      const double a = policy->Act(obs)(0, 0);
-      const auto out = s.env->Step(std::vector<double>{a});
-      ++steps;
+      if (!s.features->Process(r.image, r.proprioception, f, error)) {
+        throw std::runtime_error("perception: " + error);
+      }
+      learn::Matrix obs(1, static_cast<Eigen::Index>(f.values.size()));
+      for (size_t k = 0; k < f.values.size(); ++k) obs(0, static_cast<Eigen::Index>(k)) = f.values[k];
+      const learn::Matrix a = policy->Act(obs);
+      std::vector<double> action(static_cast<size_t>(a.cols()));
+      for (Eigen::Index k = 0; k < a.cols(); ++k) action[static_cast<size_t>(k)] = a(0, k);
+      const auto out = s.env->Step(action);
+      ++result.steps;
       if (out.truncated || out.terminated) {
         s.active = false;
         start_next(s);
       }
     }
   }
-  return static_cast<double>(steps) / watch.Seconds();
+  result.steps_per_s = static_cast<double>(result.steps) / watch.Seconds();
+  return result;
 }
 
 struct PipelineResult {
@@ -84,7 +101,8 @@ struct PipelineResult {
   double service_cpu_us_per_step = 0.0;  // user + system CPU of the service processes
 };
 
-PipelineResult Pipeline(int episodes, int simulators, int slots, uint64_t run_seed, int domain) {
+PipelineResult Pipeline(const std::string& scenario, const std::string& policy, int episodes,
+                        int simulators, int slots, uint64_t run_seed, int domain) {
   const std::string logs = std::filesystem::temp_directory_path() / "pursuit-bench-logs";
   services::LocalServices local;
   local.simulators = simulators;
@@ -98,10 +116,11 @@ PipelineResult Pipeline(int episodes, int simulators, int slots, uint64_t run_se
   std::vector<coord::EpisodeSpec> specs;
   for (int i = 0; i < episodes; ++i) {
     specs.push_back({static_cast<uint64_t>(i), core::EpisodeSeed(run_seed, static_cast<uint64_t>(i)),
-                     kScenario, "", "tpm"});
+                     scenario, "", policy});
   }
   long steps = 0;
   const std::atomic<bool> stop{false};
+  // (the runner counts every committed episode's transitions: the same episodes as in-process)
   const double cpu_before = bench::CpuSeconds(children);
   const core::Stopwatch watch;
   runner.Run(specs, [&](coord::CompletedEpisode&& e) { steps += static_cast<long>(e.transitions.size()); },
@@ -124,36 +143,42 @@ PipelineResult Pipeline(int episodes, int simulators, int slots, uint64_t run_se
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"pursuit_head_pipeline_bench: head-env steps/s in-process vs five-service pipeline"};
+  CLI::App app{"pursuit_pipeline_bench: steps/s in-process vs the five-service pipeline"};
+  std::string scenario = "head/swing";
+  std::string policy = "tpm";
   int episodes = 16;
   int simulators = 2;
   int slots = 2;
   int domain = 190;
-  app.add_option("--episodes", episodes, "episodes per measurement (180 steps each)");
-  app.add_option("--simulators", simulators, "simulator processes in the pipeline");
-  app.add_option("--slots", slots, "envs per simulator");
-  app.add_option("--domain", domain, "DDS domain for the pipeline");
+  app.add_option("--scenario", scenario, "scenario (head/swing; snake/train, snake/eval, ...)");
+  app.add_option("--policy", policy, "the scenario robot's baseline (tpm; gait-steer, ...)");
+  app.add_option("--episodes", episodes, "episodes per measurement")->check(CLI::PositiveNumber);
+  app.add_option("--simulators", simulators, "simulator processes in the pipeline")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--slots", slots, "envs per simulator")->check(CLI::PositiveNumber);
+  app.add_option("--domain", domain, "DDS domain for the pipeline")->check(CLI::Range(0, 232));
   CLI11_PARSE(app, argc, argv);
   pursuit::core::SetupLogging("warn");
   const int envs = simulators * slots;
-  const double in_process = InProcessStepsPerSecond(episodes, envs, 7);
+  InProcessResult in_process;
   PipelineResult pipe;
   try {
-    pipe = Pipeline(episodes, simulators, slots, 7, domain);
+    in_process = InProcess(scenario, policy, episodes, envs, 7);
+    pipe = Pipeline(scenario, policy, episodes, simulators, slots, 7, domain);
   } catch (const std::exception& e) {  // caught, so that the services it started are stopped
-    std::fprintf(stderr, "pursuit_head_pipeline_bench: %s\n", e.what());
+    std::fprintf(stderr, "pursuit_pipeline_bench: %s\n", e.what());
     return 1;
   }
-  std::printf("episodes %d x 180 steps, %d simulator(s) x %d slot(s), controller tpm\n", episodes,
-              simulators, slots);
-  std::printf("in-process (1 thread):  %8.0f steps/s\n", in_process);
+  std::printf("%s, controller %s: %d episodes (%ld steps), %d simulator(s) x %d slot(s)\n",
+              scenario.c_str(), policy.c_str(), episodes, in_process.steps, simulators, slots);
+  std::printf("in-process (1 thread):  %8.0f steps/s\n", in_process.steps_per_s);
   std::printf("pipeline (5 services):  %8.0f steps/s  (%.2fx in-process)\n", pipe.steps_per_s,
-              pipe.steps_per_s / in_process);
+              pipe.steps_per_s / in_process.steps_per_s);
   std::printf("control-step latency:   p50 %.0f us, p99 %.0f us (SensorBatch -> ActionBatch)\n",
               pipe.p50_us, pipe.p99_us);
   // The in-process loop does the same useful work on one busy thread: what the services use
   // beyond it per step is the pipeline's overhead (DDS, serialising, waking threads).
-  const double useful_us = 1e6 / in_process;
+  const double useful_us = 1e6 / in_process.steps_per_s;
   std::printf("CPU per step:           services %.0f us, in-process %.0f us, overhead %.0f us\n",
               pipe.service_cpu_us_per_step, useful_us, pipe.service_cpu_us_per_step - useful_us);
   return 0;
