@@ -84,6 +84,17 @@ std::vector<Assignment> EpisodeScheduler::ExpireLeases(double now_s) {
   return expired;
 }
 
+std::optional<Assignment> EpisodeScheduler::Restart(uint32_t env_id, const EpisodeKey& key) {
+  const auto it = running_.find(env_id);
+  if (it == running_.end()) return std::nullopt;
+  const Assignment a = it->second.assignment;
+  if (a.spec.episode_id != key.episode_id || a.attempt != key.attempt) return std::nullopt;
+  ++expired_since_finish_;
+  Requeue(a);
+  running_.erase(it);
+  return a;
+}
+
 void EpisodeScheduler::Strike(const std::string& simulator_id, double now_s) {
   const auto slots = slot_count_.find(simulator_id);  // a running attempt's simulator is known
   Stalls& s = stalls_[simulator_id];

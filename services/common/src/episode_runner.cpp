@@ -136,6 +136,8 @@ struct EpisodeRunner::RunState {
   std::map<coord::EpisodeKey, coord::Assignment> running;  // open attempts, to stop them
   std::map<coord::EpisodeKey, uint32_t> env_of;             // open attempt -> env id
   std::map<coord::EpisodeKey, RowsSoFar> rows;
+  // Open attempts whose first row seen was a later step: the start never reached this runner.
+  std::set<coord::EpisodeKey> lost_starts;
 };
 
 void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
@@ -190,6 +192,7 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
       Admit(state, b);
       batches.push_back(std::move(b.batch));
     }
+    RestartLostStarts(state);
     if (hooks.on_observations) hooks.on_observations(batches);
     const double t = core::MonotonicSeconds();
     last_progress = t;
@@ -292,6 +295,19 @@ bool EpisodeRunner::Admissible(RunState& state, const msg::ObservationRow& row,
                       AllFinite(result.action());
   // An attempt's rows come from one writer: the perception that sent its first.
   const bool same_writer = so_far.writer == 0 || so_far.writer == writer;
+  if (so_far.next_step == 0 && row.step() > 0 && !start_failed && sizes_ok && finite &&
+      same_writer) {
+    // The attempt's first rows went to the other readers but not to this one (its reader matched
+    // the observation writer after they were sent). Every later row would be refused until the
+    // lease ran out; the attempt is re-run at once instead.
+    if (state.lost_starts.insert(KeyOf(row)).second) {
+      core::Logger("runner")->warn(
+          "episode {} attempt {}: its first row seen here was step {}; the start was lost on the "
+          "way, re-running it now",
+          row.episode_id(), row.attempt(), row.step());
+    }
+    return false;
+  }
   if ((row.step() != so_far.next_step && !start_failed) || !sizes_ok || !finite || !same_writer) {
     if (LogThisRefusal(++refused_rows_)) {
       core::Logger("runner")->warn(
@@ -306,6 +322,20 @@ bool EpisodeRunner::Admissible(RunState& state, const msg::ObservationRow& row,
   so_far.next_step = row.step() + 1;
   so_far.writer = writer;
   return true;
+}
+
+void EpisodeRunner::RestartLostStarts(RunState& state) {
+  for (const auto& key : state.lost_starts) {
+    const auto env = state.env_of.find(key);
+    if (env == state.env_of.end()) continue;
+    const auto given_up = state.scheduler.Restart(env->second, key);
+    if (!given_up) continue;
+    Dispatch(*given_up, true);  // the simulator stops it and frees the slot
+    state.assembler.Abandon(key);
+    state.Close(key);
+    ++counters_.retried;
+  }
+  state.lost_starts.clear();
 }
 
 void EpisodeRunner::Admit(RunState& state, Sourced& sourced) {

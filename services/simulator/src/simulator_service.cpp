@@ -285,8 +285,25 @@ void SimulatorService::QueueFailure(const Slot& slot, msg::StepResult result) {
   row.result(std::move(result));
 }
 
+void SimulatorService::WaitForAFrameReader() {
+  if (frame_reader_matched_) return;
+  // Frames are volatile: a batch written before perception's reader has matched this writer is
+  // lost to it, no action comes, and the episode waits out its 15 s lease. The runner can only see
+  // its own command writer's matches, so the simulator waits for its own. In 52 runs of
+  // pursuit_pipeline_bench --episodes 8 (2 x 2) without this wait, 2 had episodes wait out their
+  // lease and 10 lost an attempt's first rows on the way to the runner; in 40 with it, none.
+  const double until = core::MonotonicSeconds() + 2.0;
+  while (sensors_.MatchedReaders() == 0 && core::MonotonicSeconds() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  frame_reader_matched_ = sensors_.MatchedReaders() > 0;
+  // Matching is not symmetric in time: the reader may take the match a little after this writer.
+  if (frame_reader_matched_) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+}
+
 void SimulatorService::Publish() {
   if (pending_.rows().empty()) return;
+  WaitForAFrameReader();
   pending_.publish_ns(core::MonotonicNanos());
   sensors_.Write(pending_);
   ++batches_;

@@ -47,6 +47,33 @@ TEST(EpisodeScheduler, ExpiredLeaseRequeuesWithNextAttempt) {
   EXPECT_EQ(retry[0].spec.seed, 107U);  // same episode, same seed
 }
 
+// A start lost on the way to the runner: the attempt is re-run at once on a free slot, with the
+// next attempt number, without benching its simulator; a stale key changes nothing.
+TEST(EpisodeScheduler, ARestartedAttemptRunsAgainAtOnceWithoutBenchingItsSimulator) {
+  EpisodeScheduler s(15.0);
+  s.AddSimulator("sim", 1);
+  s.Enqueue(Spec(4));
+  const auto a = s.Assign(0.0);
+  ASSERT_EQ(a.size(), 1U);
+  EXPECT_FALSE(s.Restart(a[0].env_id, {4, 1}).has_value());  // not the attempt running there
+  EXPECT_FALSE(s.Restart(a[0].env_id + 1, {4, 0}).has_value());
+  for (uint32_t attempt = 0; attempt < 3; ++attempt) {
+    const auto given_up = s.Restart(a[0].env_id, {4, attempt});
+    ASSERT_TRUE(given_up.has_value());
+    EXPECT_EQ(given_up->attempt, attempt);
+    const auto again = s.Assign(0.1);  // no lease to wait out
+    ASSERT_EQ(again.size(), 1U);
+    EXPECT_EQ(again[0].spec.episode_id, 4U);
+    EXPECT_EQ(again[0].attempt, attempt + 1);
+  }
+  EXPECT_TRUE(s.TakeBenched().empty());
+  EXPECT_FALSE(s.Benched("sim", 0.2));
+  EXPECT_EQ(s.ExpiredSinceFinish(), 3U);
+  EXPECT_FALSE(s.StalledEverywhere());
+  s.Restart(a[0].env_id, {4, 3});
+  EXPECT_TRUE(s.StalledEverywhere());  // a start lost every time still ends the run
+}
+
 TEST(EpisodeScheduler, RemovedSimulatorsEpisodesMoveElsewhere) {
   EpisodeScheduler s(10.0);
   s.AddSimulator("dead", 1);

@@ -50,6 +50,11 @@ class EpisodeScheduler {
   void Finish(uint32_t env_id, const EpisodeKey& key);
   // Re-queues episodes whose lease expired; returns the expired assignments.
   std::vector<Assignment> ExpireLeases(double now_s);
+  // Re-queues the attempt running on `env_id` at once, as a new attempt, when it is `key`: its
+  // first rows were lost on the way to the runner, which is no fault of the simulator (no strike
+  // towards benching it), but it counts towards StalledEverywhere. Returns the assignment given
+  // up, or nothing when `key` is not what runs there.
+  std::optional<Assignment> Restart(uint32_t env_id, const EpisodeKey& key);
   // Simulators benched since the last call (each time one is benched), for the log.
   std::vector<std::string> TakeBenched();
   bool Benched(const std::string& simulator_id, double now_s) const;

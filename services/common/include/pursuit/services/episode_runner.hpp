@@ -107,6 +107,8 @@ class EpisodeRunner {
   // Keeps the rows of `batch` that this run takes (see the top of this file).
   void Admit(RunState& state, Sourced& batch);
   bool Admissible(RunState& state, const msg::ObservationRow& row, transport::WriterId writer);
+  // Re-runs, as new attempts, the open attempts whose start never reached this runner.
+  void RestartLostStarts(RunState& state);
   // The observation and action sizes of the spec's scenario (-1, -1 where it cannot be built).
   std::pair<int, int> SizesOf(const coord::EpisodeSpec& spec);
   void Apply(RunState& state, const msg::ObservationRow& row, double t);
