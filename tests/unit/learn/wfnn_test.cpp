@@ -308,7 +308,9 @@ TEST(WfnnLearner, PublishesEveryPublishEveryUpdates) {
 // A contextual problem with a known optimum: x ~ U(-1, 1), u in [-1, 1], r = -|x + u|, next state
 // independent of the action, so the optimal action is u* = -x for any gamma. Behaviour is uniform
 // random (off-policy).
-TEST(WfnnLearner, QLearningFindsTheOptimumOfATinyProblem) {
+// The tiny problem: one state x and one action u in [-1, 1], reward -|x + u|, so the optimum is
+// u* = -x; 3000 random transitions.
+WfnnConfig TinyProblemConfig() {
   WfnnConfig config;
   config.state_size = 1;
   config.action_size = 1;
@@ -321,7 +323,10 @@ TEST(WfnnLearner, QLearningFindsTheOptimumOfATinyProblem) {
   config.gamma = 0.5;
   config.learning_rate = 0.02;
   config.seed = 3;
-  WfnnLearner learner(config);
+  return config;
+}
+
+void AddTinyProblemExperience(WfnnLearner& learner) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int i = 0; i < 3000; ++i) {
@@ -329,16 +334,22 @@ TEST(WfnnLearner, QLearningFindsTheOptimumOfATinyProblem) {
     const double u = unit(rng);
     learner.Add(Vec({x}), Vec({u}), -std::abs(x + u), Vec({unit(rng)}), false);
   }
-  auto greedy_error = [&learner] {
-    Matrix xs(21, 1);
-    for (int i = 0; i <= 20; ++i) xs(i, 0) = -0.9 + 1.8 * i / 20.0;
-    learner.Publish();
-    const Matrix u = learner.GreedyActions(xs);
-    return (u + xs).cwiseAbs().mean();
-  };
-  const double untrained = greedy_error();
+}
+
+// Mean |x + u*| of the greedy actions over 21 states in [-0.9, 0.9].
+double TinyProblemGreedyError(WfnnLearner& learner) {
+  Matrix xs(21, 1);
+  for (int i = 0; i <= 20; ++i) xs(i, 0) = -0.9 + 1.8 * i / 20.0;
+  learner.Publish();
+  return (learner.GreedyActions(xs) + xs).cwiseAbs().mean();
+}
+
+TEST(WfnnLearner, QLearningFindsTheOptimumOfATinyProblem) {
+  WfnnLearner learner(TinyProblemConfig());
+  AddTinyProblemExperience(learner);
+  const double untrained = TinyProblemGreedyError(learner);
   learner.TrainSteps(60000);
-  const double trained = greedy_error();
+  const double trained = TinyProblemGreedyError(learner);
   RecordProperty("untrained_mean_abs_x_plus_u", std::to_string(untrained));
   RecordProperty("trained_mean_abs_x_plus_u", std::to_string(trained));
   std::printf("tiny problem: mean |x + u*| untrained %.3f, trained %.3f\n", untrained, trained);
@@ -349,34 +360,14 @@ TEST(WfnnLearner, QLearningFindsTheOptimumOfATinyProblem) {
 // Adam takes the same TD gradients as SGD and learns the tiny problem too, with a tenth of
 // SGD's updates.
 TEST(WfnnLearner, AdamLearnsTheTinyProblem) {
-  WfnnConfig config;
-  config.state_size = 1;
-  config.action_size = 1;
-  config.action_low = {-1.0};
-  config.action_high = {1.0};
-  config.state_offset = {};
-  config.state_scale = {};
-  config.wires = 5;
-  config.hidden = 12;
-  config.gamma = 0.5;
+  WfnnConfig config = TinyProblemConfig();
   config.learning_rate = 0.001;
   config.optimizer = WfnnOptimizer::kAdam;
-  config.seed = 3;
   WfnnLearner learner(config);
-  std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int i = 0; i < 3000; ++i) {
-    const double x = unit(rng);
-    const double u = unit(rng);
-    learner.Add(Vec({x}), Vec({u}), -std::abs(x + u), Vec({unit(rng)}), false);
-  }
-  Matrix xs(21, 1);
-  for (int i = 0; i <= 20; ++i) xs(i, 0) = -0.9 + 1.8 * i / 20.0;
-  learner.Publish();
-  const double untrained = (learner.GreedyActions(xs) + xs).cwiseAbs().mean();
+  AddTinyProblemExperience(learner);
+  const double untrained = TinyProblemGreedyError(learner);
   learner.TrainSteps(6000);
-  learner.Publish();
-  const double trained = (learner.GreedyActions(xs) + xs).cwiseAbs().mean();
+  const double trained = TinyProblemGreedyError(learner);
   std::printf("tiny problem, adam: mean |x + u*| untrained %.3f, trained %.3f\n", untrained,
               trained);
   EXPECT_GT(untrained, 0.3);
