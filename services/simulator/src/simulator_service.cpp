@@ -286,7 +286,8 @@ void SimulatorService::QueueFailure(const Slot& slot, msg::StepResult result) {
 }
 
 void SimulatorService::WaitForAFrameReader() {
-  if (frame_reader_matched_) return;
+  if (waited_for_a_frame_reader_) return;
+  waited_for_a_frame_reader_ = true;  // once: with no perception on the domain, no wait helps
   // Frames are volatile: a batch written before perception's reader has matched this writer is
   // lost to it, no action comes, and the episode waits out its 15 s lease. The runner can only see
   // its own command writer's matches, so the simulator waits for its own. In 52 runs of
@@ -296,9 +297,8 @@ void SimulatorService::WaitForAFrameReader() {
   while (sensors_.MatchedReaders() == 0 && core::MonotonicSeconds() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  frame_reader_matched_ = sensors_.MatchedReaders() > 0;
   // Matching is not symmetric in time: the reader may take the match a little after this writer.
-  if (frame_reader_matched_) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  if (sensors_.MatchedReaders() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
 }
 
 void SimulatorService::Publish() {

@@ -74,7 +74,7 @@ class SimulatorService final : public Service {
   void QueueFailure(const Slot& slot, msg::StepResult result);
   // Publishes the queued rows as one SensorBatch (nothing when none are queued).
   void Publish();
-  // Before the first batch: waits (up to 2 s) until a frame reader (perception) has matched.
+  // Before the first batch only: waits (up to 2 s) until a frame reader (perception) has matched.
   void WaitForAFrameReader();
   bool AnySlotAwaitsAction() const;
   Counters CountersNow() const;
@@ -86,7 +86,7 @@ class SimulatorService final : public Service {
   std::mutex mutex_;  // slots_ and pending_ are touched by the callbacks and Run()
   msg::SensorBatch pending_;
   double pending_since_s_ = 0.0;  // when the oldest queued row was queued
-  bool frame_reader_matched_ = false;
+  bool waited_for_a_frame_reader_ = false;
   LatencyRecorder latency_;
   std::atomic<uint64_t> steps_{0};
   std::atomic<uint64_t> episodes_{0};
