@@ -292,7 +292,7 @@ void SimulatorService::WaitForAFrameReader() {
   // lost to it, no action comes, and the episode waits out its 15 s lease. The runner can only see
   // its own command writer's matches, so the simulator waits for its own. In 52 runs of
   // pursuit_pipeline_bench --episodes 8 (2 x 2) without this wait, 2 had episodes wait out their
-  // lease and 10 lost an attempt's first rows on the way to the runner; in 40 with it, none.
+  // lease and 10 lost an attempt's first rows on the way to the runner; in 52 with it, none.
   const double until = core::MonotonicSeconds() + 2.0;
   while (sensors_.MatchedReaders() == 0 && core::MonotonicSeconds() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
