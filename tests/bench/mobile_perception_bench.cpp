@@ -23,7 +23,6 @@ int main(int argc, char** argv) {
   CLI::App app("mobile robot perception cost per frame");
   int episodes = 20;
   std::string scenario = "mobile/servo";
-  perception::MobileFeatureConfig vision;
   app.add_option("--episodes", episodes, "episodes of the hard-wired behaviour");
   app.add_option("--scenario", scenario, "mobile/servo (hard-wired servo) or mobile/forage "
                                          "(hard-wired forage)")
@@ -31,7 +30,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const auto config = robots::mobile::BuildMobileScenario(scenario, "", "bench");
   sim::MobileEnv env(config);
-  perception::MobileFeatureExtractor features(vision);
+  perception::MobileFeatureExtractor features({});
   learn::MobileControllerConfig c;
   c.camera = config.camera;
   auto servo = scenario == "mobile/servo" ? learn::MakeHardwiredServo(c) : learn::MakeHardwired(c);

@@ -4,9 +4,12 @@
 
 namespace pursuit::coord {
 
+bool BestCheckpoint::WouldTake(double score) const {
+  return std::isfinite(score) && (!best_ || score >= best_->score);
+}
+
 bool BestCheckpoint::Offer(const Point& point) {
-  if (!std::isfinite(point.score)) return false;
-  if (best_ && point.score < best_->score) return false;
+  if (!WouldTake(point.score)) return false;
   best_ = point;
   return true;
 }

@@ -147,11 +147,12 @@ void WfnnLearner::UpdateLocked(const ReplayTransition& t, WfnnTrainStats& stats)
                                  next_best, current_best, t.terminated);
   MlpGradients gradients;
   const double loss = q_.TdLoss(learner_net_, here, t.action, target, &gradients);
-  if (!std::isfinite(loss) || !gradients.Flatten().allFinite()) {
+  const Eigen::VectorXd flat_gradients = gradients.Flatten();
+  if (!std::isfinite(loss) || !flat_gradients.allFinite()) {
     ++stats.skipped;
     return;
   }
-  StepWeightsLocked(gradients);
+  StepWeightsLocked(gradients, flat_gradients);
   stats.mean_loss += loss;
   ++stats.updates;
   ++updates_;
@@ -161,13 +162,14 @@ void WfnnLearner::UpdateLocked(const ReplayTransition& t, WfnnTrainStats& stats)
   if (++since_publish_ >= config_.publish_every) PublishLocked();
 }
 
-void WfnnLearner::StepWeightsLocked(const MlpGradients& gradients) {
+void WfnnLearner::StepWeightsLocked(const MlpGradients& gradients,
+                                    const Eigen::VectorXd& flat_gradients) {
   if (config_.optimizer == WfnnOptimizer::kSgd) {
     learner_net_.SgdStep(gradients, config_.learning_rate);
     return;
   }
   Eigen::VectorXd parameters = learner_net_.Parameters();
-  adam_.Step(parameters, gradients.Flatten(), config_.learning_rate);
+  adam_.Step(parameters, flat_gradients, config_.learning_rate);
   learner_net_.SetParameters(parameters);
 }
 

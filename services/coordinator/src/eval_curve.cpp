@@ -1,7 +1,6 @@
 #include "pursuit/services/eval_curve.hpp"
 
 #include <chrono>
-#include <cmath>
 #include <filesystem>
 #include <system_error>
 #include <thread>
@@ -75,8 +74,7 @@ void EvalCurve::KeepIfBest(const std::string& checkpoint_path, const nlohmann::j
     return;
   }
   const double score = result["success_mean"].get<double>();
-  const auto& best = best_.Best();
-  if (!std::isfinite(score) || (best && score < best->score)) return;
+  if (!best_.WouldTake(score)) return;  // before copying: best.learner holds the best only
   // The learner's checkpoint store keeps its newest 3: the best is copied out of it, next to the
   // run's report. Where this coordinator cannot read the learner's files (another host), the
   // path is kept as it is and may be gone by the end of the run.

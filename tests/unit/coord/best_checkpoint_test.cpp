@@ -13,6 +13,8 @@ TEST(BestCheckpoint, KeepsTheHighestScoreAndATieGoesToTheLaterCheckpoint) {
   EXPECT_TRUE(best.Json().is_null());
   EXPECT_TRUE(best.Offer({"ckpt-1", 0.3, 20, 900}));
   EXPECT_TRUE(best.Offer({"ckpt-2", 0.9, 40, 2000}));
+  EXPECT_FALSE(best.WouldTake(0.5));
+  EXPECT_TRUE(best.WouldTake(0.9));
   EXPECT_FALSE(best.Offer({"ckpt-3", 0.5, 60, 3100}));
   EXPECT_EQ(best.Best()->path, "ckpt-2");
   EXPECT_TRUE(best.Offer({"ckpt-4", 0.9, 80, 4000}));  // as good, and trained on more

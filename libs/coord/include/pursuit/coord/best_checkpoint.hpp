@@ -22,8 +22,10 @@ class BestCheckpoint {
     uint64_t env_steps = 0;
   };
 
-  // Whether `point` becomes the best (its score at least the best's so far; a non-finite score
-  // never does).
+  // Whether a checkpoint of `score` would become the best: at least the best's so far (a
+  // non-finite score never does).
+  bool WouldTake(double score) const;
+  // Whether `point` becomes the best (WouldTake its score).
   bool Offer(const Point& point);
   const std::optional<Point>& Best() const { return best_; }
   // {"path", "score", "episodes", "env_steps"}, or null before any offer was taken.

@@ -133,7 +133,8 @@ class WfnnLearner final : public Policy {
   void ExploreRow(Matrix& actions, Eigen::Index r, std::mt19937_64& rng,
                   std::normal_distribution<double>& noise) const;
   void UpdateLocked(const ReplayTransition& t, WfnnTrainStats& stats);
-  void StepWeightsLocked(const MlpGradients& gradients);
+  // SGD on `gradients`, or Adam on the same gradients flattened (MlpGradients::Flatten order).
+  void StepWeightsLocked(const MlpGradients& gradients, const Eigen::VectorXd& flat_gradients);
   void PublishLocked();
 
   const WfnnConfig config_;
