@@ -93,13 +93,15 @@ std::string Bytes(const std::string& path) {
 }
 
 // 12 servo episodes, evaluated on 4 held-out episodes after every 4th: the final evaluation runs
-// the point with the highest success rate (the later one of a tie), copied to best.learner.
+// the point with the highest success rate (the later one of a tie), copied to best.learner. The
+// test checks which checkpoint is evaluated, not how well it learned, so the learner makes one
+// update per transition instead of the experiment's 100 (under the sanitizers 100 took > 300 s).
 TEST(Mobile, KeepBestRunsTheFinalEvaluationOnTheBestCheckpointOfHeldOutEpisodes) {
   const std::string dir = FreshDir("mobile-keep-best");
   const auto r = RunCommand(
       Bin("pursuit") + " train " + SourceDir() + "/deploy/experiments/mobile-servo.yaml --out " +
       dir + " --domain 187 --set train.episodes=12 --set eval.every=4 --set eval.episodes=4 " +
-      "--set eval.policies=[wfnn] --set eval.keep_best=true");
+      "--set eval.policies=[wfnn] --set eval.keep_best=true --set learner.replay_ratio=1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto report = ReadJson(dir + "/report.json");
   const auto& points = report["eval_curve"]["points"];
