@@ -58,3 +58,9 @@ target_link_libraries(pursuit_tracker_bench PRIVATE pursuit::perception opencv_c
 add_executable(pursuit_mobile_perception_bench mobile_perception_bench.cpp)
 target_link_libraries(pursuit_mobile_perception_bench PRIVATE pursuit::robots CLI11::CLI11
   pursuit::warnings)
+
+# Fast DDS data sharing: one sample's round trip between two processes, unbounded vs bounded types.
+pursuit_generate_idl(pursuit_bench_msg IDL idl/ping.idl)
+add_executable(pursuit_data_sharing_bench data_sharing_bench.cpp)
+target_link_libraries(pursuit_data_sharing_bench PRIVATE pursuit_bench_msg pursuit::transport
+  pursuit::core CLI11::CLI11 pursuit::warnings)
