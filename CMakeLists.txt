@@ -11,6 +11,8 @@ endif()
 
 option(PURSUIT_BUILD_TESTS "Build unit, integration and system tests" ON)
 option(PURSUIT_BUILD_BENCH "Build benchmarks in tests/bench" ON)
+# The sanitizer presets run the unit and integration tests only (.ci/run): no system tests there.
+option(PURSUIT_BUILD_SYSTEM_TESTS "Build the system tests in tests/system" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(PursuitWarnings)
