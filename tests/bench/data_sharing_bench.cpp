@@ -25,6 +25,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -72,12 +73,11 @@ double CpuSeconds(pid_t pid) {
 
 bool UsesDataSharingFiles() {
   // Fast DDS names a data-sharing writer's pool fast_datasharing_<guid> under /dev/shm.
-  FILE* p = popen("ls /dev/shm 2>/dev/null | grep -c fast_datasharing", "r");
-  if (p == nullptr) return false;
-  int n = 0;
-  if (std::fscanf(p, "%d", &n) != 1) n = 0;
-  pclose(p);
-  return n > 0;
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    if (f.path().filename().string().rfind("fast_datasharing", 0) == 0) return true;
+  }
+  return false;
 }
 
 // One endpoint: reads `in`, and on each sample calls on_sample (in the listener's thread).
@@ -100,8 +100,8 @@ class Endpoint : public dds::DataReaderListener, public dds::DataWriterListener 
   }
   ~Endpoint() override {
     reader_->set_listener(nullptr);
-    p().Subscriber()->delete_datareader(reader_);
-    p().Publisher()->delete_datawriter(writer_);
+    participant_.Subscriber()->delete_datareader(reader_);
+    participant_.Publisher()->delete_datawriter(writer_);
   }
   std::function<void(Sample&)> on_sample;
   void Write(Sample& s) { writer_->write(&s); }
@@ -121,7 +121,6 @@ class Endpoint : public dds::DataReaderListener, public dds::DataWriterListener 
   }
 
  private:
-  transport::Participant& p() { return participant_; }
   transport::Participant& participant_;
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
