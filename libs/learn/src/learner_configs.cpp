@@ -25,18 +25,16 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w,
   w.gamma = n.GetDouble("gamma", w.gamma, 0.0, 0.9999);
   w.smoothing = n.GetDouble("smoothing", w.smoothing, 0.0, 100.0);
   w.epsilon = n.GetDouble("epsilon", w.epsilon, 1e-12, 1.0);
-  const std::string update =
-      n.GetChoice("update", WfnnUpdateName(w.update), {"q", "advantage"});
-  w.update = update == "advantage" ? learn::WfnnUpdate::kAdvantage : learn::WfnnUpdate::kQ;
+  w.update =
+      learn::ParseWfnnUpdate(n.GetChoice("update", WfnnUpdateName(w.update), {"q", "advantage"}));
   w.advantage_k_per_second =
       n.GetDouble("advantage_k_per_second", w.advantage_k_per_second, 1e-6, 1e6);
   w.exploration_std = n.GetDouble("exploration_std", w.exploration_std, 0.0, 100.0);
   w.replay_capacity = n.GetInt("replay_capacity", w.replay_capacity, 1, 100000000);
   w.publish_every = n.GetInt("publish_every", w.publish_every, 1, 1000000);
   w.target_sync_every = n.GetInt("target_sync_every", w.target_sync_every, 0, 1000000);
-  const std::string optimizer =
-      n.GetChoice("optimizer", WfnnOptimizerName(w.optimizer), {"sgd", "adam"});
-  w.optimizer = optimizer == "adam" ? learn::WfnnOptimizer::kAdam : learn::WfnnOptimizer::kSgd;
+  w.optimizer = learn::ParseWfnnOptimizer(
+      n.GetChoice("optimizer", WfnnOptimizerName(w.optimizer), {"sgd", "adam"}));
   w.td_error_clip = n.GetDouble("td_error_clip", w.td_error_clip, 0.0, 1e6);
   w.seed = static_cast<uint64_t>(n.GetInt("seed", static_cast<int>(w.seed), 0, 2147483647));
   w.state_scale = n.GetDoubleList("state_scale", w.state_scale);

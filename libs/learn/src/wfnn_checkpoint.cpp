@@ -35,6 +35,18 @@ std::vector<double> GetVector(ByteReader& r, const char* what) {
   return v;
 }
 
+// A choice the config stores by name (update, optimizer), read back with its YAML parser; an
+// unknown name fails the checkpoint, naming the field and the accepted values.
+template <typename Parse>
+auto GetName(ByteReader& r, const char* what, Parse parse) {
+  const std::string name = r.GetString(what);
+  try {
+    return parse(name);
+  } catch (const core::UsageError& e) {
+    r.Fail(std::string(what) + ": " + e.what());
+  }
+}
+
 void PutConfig(ByteWriter& w, const WfnnConfig& c) {
   w.Put<int32_t>(c.state_size);
   w.Put<int32_t>(c.action_size);
@@ -74,14 +86,7 @@ WfnnConfig GetConfig(ByteReader& r, uint32_t version) {
   c.gamma = r.Get<double>("config.gamma");
   c.smoothing = r.Get<double>("config.smoothing");
   c.epsilon = r.Get<double>("config.epsilon");
-  const std::string update = r.GetString("config.update");
-  if (update == "q") {
-    c.update = WfnnUpdate::kQ;
-  } else if (update == "advantage") {
-    c.update = WfnnUpdate::kAdvantage;
-  } else {
-    r.Fail("config.update is '" + update + "', accepted values are: q, advantage");
-  }
+  c.update = GetName(r, "config.update", ParseWfnnUpdate);
   c.advantage_k_per_second = r.Get<double>("config.advantage_k_per_second");
   c.control_period_s = r.Get<double>("config.control_period_s");
   c.exploration_std = r.Get<double>("config.exploration_std");
@@ -90,14 +95,7 @@ WfnnConfig GetConfig(ByteReader& r, uint32_t version) {
   c.target_sync_every = r.Get<int32_t>("config.target_sync_every");
   c.seed = r.Get<uint64_t>("config.seed");
   if (version == kFormatBeforeOptimizer) return c;
-  const std::string optimizer = r.GetString("config.optimizer");
-  if (optimizer == "sgd") {
-    c.optimizer = WfnnOptimizer::kSgd;
-  } else if (optimizer == "adam") {
-    c.optimizer = WfnnOptimizer::kAdam;
-  } else {
-    r.Fail("config.optimizer is '" + optimizer + "', accepted values are: sgd, adam");
-  }
+  c.optimizer = GetName(r, "config.optimizer", ParseWfnnOptimizer);
   c.td_error_clip = r.Get<double>("config.td_error_clip");
   return c;
 }

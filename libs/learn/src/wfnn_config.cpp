@@ -16,6 +16,12 @@ std::string WfnnOptimizerName(WfnnOptimizer optimizer) {
   return optimizer == WfnnOptimizer::kAdam ? "adam" : "sgd";
 }
 
+WfnnOptimizer ParseWfnnOptimizer(const std::string& name) {
+  if (name == "sgd") return WfnnOptimizer::kSgd;
+  if (name == "adam") return WfnnOptimizer::kAdam;
+  throw core::UsageError("unknown wfnn optimizer '" + name + "'; accepted values are: sgd, adam");
+}
+
 WfnnUpdate ParseWfnnUpdate(const std::string& name) {
   if (name == "q") return WfnnUpdate::kQ;
   if (name == "advantage") return WfnnUpdate::kAdvantage;

@@ -160,6 +160,18 @@ TEST(WfnnCheckpoint, CorruptDataGivesClearErrors) {
   EXPECT_NE(ErrorOf(algorithm).find("algorithm is 'ppo_', expected 'wfnn'"), std::string::npos)
       << ErrorOf(algorithm);
 
+  // A choice stored by name that this build does not know (the checksum made to match).
+  std::string optimizer = good;
+  const std::size_t at = optimizer.find(std::string("\x03\0\0\0sgd", 7));
+  ASSERT_NE(at, std::string::npos);
+  optimizer[at + 6] = 'x';
+  const uint64_t hash = codec::Fnv1a64(std::string_view(optimizer.data(), optimizer.size() - 8));
+  std::memcpy(optimizer.data() + optimizer.size() - 8, &hash, sizeof(hash));
+  EXPECT_NE(ErrorOf(optimizer).find("config.optimizer: unknown wfnn optimizer 'sgx'; accepted "
+                                    "values are: sgd, adam"),
+            std::string::npos)
+      << ErrorOf(optimizer);
+
   std::string flipped = good;
   flipped[good.size() / 2] = static_cast<char>(flipped[good.size() / 2] ^ 0x10);
   EXPECT_NE(ErrorOf(flipped).find("checksum"), std::string::npos) << ErrorOf(flipped);

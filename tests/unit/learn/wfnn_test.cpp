@@ -74,6 +74,9 @@ TEST(WfnnConfig, DefaultsAreValidAndProblemsAreAllReported) {
   EXPECT_EQ(ParseWfnnUpdate("advantage"), WfnnUpdate::kAdvantage);
   EXPECT_EQ(ParseWfnnUpdate(WfnnUpdateName(WfnnUpdate::kQ)), WfnnUpdate::kQ);
   EXPECT_THROW(ParseWfnnUpdate("sarsa"), core::UsageError);
+  EXPECT_EQ(ParseWfnnOptimizer(WfnnOptimizerName(WfnnOptimizer::kAdam)), WfnnOptimizer::kAdam);
+  EXPECT_EQ(ParseWfnnOptimizer("sgd"), WfnnOptimizer::kSgd);
+  EXPECT_THROW(ParseWfnnOptimizer("rmsprop"), core::UsageError);
   WfnnConfig negative_clip;
   negative_clip.td_error_clip = -1.0;
   ASSERT_EQ(ValidateWfnnConfig(negative_clip).size(), 1u);

@@ -26,6 +26,8 @@ enum class WfnnOptimizer {
 
 // "sgd" | "adam" (the names a YAML `optimizer:` key takes).
 std::string WfnnOptimizerName(WfnnOptimizer optimizer);
+// Throws core::UsageError naming the accepted values for an unknown name.
+WfnnOptimizer ParseWfnnOptimizer(const std::string& name);
 
 // "q" | "advantage" (the names a YAML `update:` key takes).
 std::string WfnnUpdateName(WfnnUpdate update);
