@@ -62,5 +62,5 @@ target_link_libraries(pursuit_mobile_perception_bench PRIVATE pursuit::robots CL
 # Fast DDS data sharing: one sample's round trip between two processes, unbounded vs bounded types.
 pursuit_generate_idl(pursuit_bench_msg IDL idl/ping.idl)
 add_executable(pursuit_data_sharing_bench data_sharing_bench.cpp)
-target_link_libraries(pursuit_data_sharing_bench PRIVATE pursuit_bench_msg pursuit::transport
-  pursuit::core CLI11::CLI11 pursuit::warnings)
+target_link_libraries(pursuit_data_sharing_bench PRIVATE pursuit_bench_msg pursuit::services
+  CLI11::CLI11 pursuit::warnings)

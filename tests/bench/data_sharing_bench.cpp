@@ -15,8 +15,6 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,19 +24,17 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "pursuit/msg/pingPubSubTypes.h"  // generated from idl/ping.idl
+#include "process_cpu.hpp"
 #include "pursuit/core/clock.hpp"
+#include "pursuit/msg/pingPubSubTypes.h"  // generated from idl/ping.idl
+#include "pursuit/services/child_process.hpp"
 #include "pursuit/transport/participant.hpp"
 #include "pursuit/transport/qos.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -54,21 +50,6 @@ template <>
 void SetPayload(bench::PingPlain& s, size_t bytes) {
   s.size(static_cast<uint32_t>(bytes));
   std::fill_n(s.data().begin(), bytes, static_cast<uint8_t>(0x5a));
-}
-
-// User + system CPU seconds of process `pid` (from /proc/<pid>/stat).
-double CpuSeconds(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  std::getline(in, line);
-  std::istringstream fields(line.substr(line.rfind(')') + 2));
-  std::string f;
-  double utime = 0.0, stime = 0.0;
-  for (int i = 3; i <= 15 && fields >> f; ++i) {
-    if (i == 14) utime = std::stod(f);
-    if (i == 15) stime = std::stod(f);
-  }
-  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 bool UsesDataSharingFiles() {
@@ -170,7 +151,7 @@ Figures Ping(transport::Participant& p, bool off, size_t bytes, int round_trips,
   SetPayload(s, bytes);
   double cpu0 = 0.0;
   for (int i = 0; i < round_trips + 100; ++i) {
-    if (i == 100) cpu0 = CpuSeconds(getpid()) + CpuSeconds(echo);
+    if (i == 100) cpu0 = bench::CpuSeconds(getpid()) + bench::CpuSeconds(echo);
     s.seq(static_cast<uint64_t>(i));
     s.sent_ns(core::MonotonicNanos());
     e.Write(s);
@@ -180,7 +161,7 @@ Figures Ping(transport::Participant& p, bool off, size_t bytes, int round_trips,
     }
   }
   Figures f;
-  f.cpu_us = (CpuSeconds(getpid()) + CpuSeconds(echo) - cpu0) * 1e6 / round_trips;
+  f.cpu_us = (bench::CpuSeconds(getpid()) + bench::CpuSeconds(echo) - cpu0) * 1e6 / round_trips;
   f.data_sharing_files = UsesDataSharingFiles();
   std::sort(rtt_us.begin(), rtt_us.end());
   f.p50_us = rtt_us[rtt_us.size() / 2];
@@ -237,25 +218,14 @@ int main(int argc, char** argv) {
         only.empty() ? std::vector<std::string>{"unbounded", "bounded", "bounded-off", "plain"}
                      : std::vector<std::string>{only};
     for (const auto& v : variants) {
-      std::vector<std::string> args{argv[0], "--role", "echo", "--variant", v, "--domain",
-                                    std::to_string(domain)};
-      std::vector<char*> cargs;
-      for (auto& a : args) cargs.push_back(a.data());
-      cargs.push_back(nullptr);
-      pid_t echo = 0;
-      if (posix_spawn(&echo, "/proc/self/exe", nullptr, nullptr, cargs.data(), environ) != 0) {
-        throw std::runtime_error("cannot start the echo process");
-      }
+      // The echo stops (SIGTERM) when `echo` goes out of scope, whatever the ping did.
+      services::ChildProcess echo({services::ExecutableDirectory() + "/pursuit_data_sharing_bench",
+                                   "--role", "echo", "--variant", v, "--domain",
+                                   std::to_string(domain)},
+                                  (std::filesystem::temp_directory_path() /
+                                   "pursuit-data-sharing-echo.log").string());
       Figures f;
-      try {
-        RunVariant("ping", v, domain, static_cast<size_t>(bytes), trips, echo, &f);
-      } catch (...) {
-        kill(echo, SIGTERM);
-        waitpid(echo, nullptr, 0);
-        throw;
-      }
-      kill(echo, SIGTERM);
-      waitpid(echo, nullptr, 0);
+      RunVariant("ping", v, domain, static_cast<size_t>(bytes), trips, echo.Pid(), &f);
       std::printf("%-12s %9.1f %9.1f %14.1f %s\n", v.c_str(), f.p50_us, f.p99_us, f.cpu_us,
                   f.data_sharing_files ? "yes" : "no");
       std::fflush(stdout);
