@@ -1,6 +1,7 @@
 // Faults while training (issue: training that survives): a simulator killed with SIGKILL or
 // hung with SIGSTOP in the middle of a run, and reproducibility of episodes however many
-// simulators run them; a simulator alive whose attempts all stall. Domains 146-149 and 190.
+// simulators run them; a simulator alive whose attempts all stall; a PPO run's steps lost with
+// a killed simulator. Domains 146-149, 190 and 232.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -181,6 +182,55 @@ TEST(Faults, ASimulatorNeverHeardFromIsBenchedAndTheRunCompletesOnTheOther) {
       << log;
   std::printf("%d attempts re-run, the silent simulator benched %d time(s)\n",
               t["retried_attempts"].get<int>(), t["benched_simulators"].get<int>());
+}
+
+// A PPO batch waits for the outcome of every step its learner acted. Steps acted for a killed
+// simulator never get one: after 5 s without outcomes the learner updates without them, and
+// report.json counts them (ppo_abandoned_steps), so the run ends with all its updates.
+TEST(Faults, APpoRunLearnsOnWithoutTheStepsOfAKilledSimulatorAndCountsThem) {
+  const std::string out = FreshDir("fault-ppo-kill");
+  const std::string train_log = out + "-train.log";
+  std::filesystem::remove(train_log);
+  ChildProcess train({Bin("pursuit"), "train", SourceDir() + "/deploy/experiments/snake-direct.yaml",
+                      "--restart-failed", "--domain", "232", "--out", out, "--set",
+                      "eval.scenarios=[]", "--set", "services.simulators=2", "--set",
+                      "services.slots=2", "--set", "ppo.iterations=40", "--set",
+                      "ppo.timesteps_per_batch=256"},
+                     train_log);
+  pid_t victim = 0;
+  StatusUntil(
+      "232", "--json",
+      [&](const std::string& status) {
+        const auto start = status.find('[');
+        if (start == std::string::npos) return false;
+        for (const auto& s : nlohmann::json::parse(status.substr(start))) {
+          if (s["kind"] == "simulator" && s["counters"]["steps"].get<double>() > 0) {
+            victim = s["pid"].get<pid_t>();
+          }
+        }
+        return victim != 0;
+      },
+      120.0);
+  ASSERT_NE(victim, 0) << "no simulator stepped\n" << ReadText(train_log);
+  ASSERT_EQ(kill(victim, SIGKILL), 0);
+  const auto rc = train.Wait(240.0);
+  ASSERT_TRUE(rc.has_value()) << "the run did not end\n" << ReadText(train_log);
+  ASSERT_EQ(*rc, 0) << ReadText(train_log);
+  const auto report = ReadJson(out + "/report.json");
+  const auto& t = report["transitions"];
+  EXPECT_EQ(report["ppo_iterations"], 40) << report.dump(1);
+  EXPECT_EQ(t["received_by_learners"], t["published"]);
+  EXPECT_EQ(t["duplicates_at_learners"], 0);
+  EXPECT_GE(t["retried_attempts"], 1);
+  EXPECT_GE(report["ppo_abandoned_steps"], 1) << report.dump(1);
+  EXPECT_GE(report["ppo_expired_updates"], 1);
+  // Each update learned from its batch less the steps abandoned in it.
+  EXPECT_EQ(report["checkpoint"]["replay_transitions"].get<double>() +
+                report["ppo_abandoned_steps"].get<double>(),
+            40 * 256)
+      << report.dump(1);
+  std::printf("%d step(s) abandoned, %d update(s) made without them\n",
+              report["ppo_abandoned_steps"].get<int>(), report["ppo_expired_updates"].get<int>());
 }
 
 nlohmann::json RewardsOfRun(const std::string& name, const std::string& domain, int simulators) {

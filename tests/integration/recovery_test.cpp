@@ -201,7 +201,13 @@ TEST(Recovery, APpoRunWhoseLearnerIsKilledContinuesFromItsLastCheckpoint) {
   EXPECT_EQ(t["version_regressions"], 0);
   // Every update once: the restarted learner went on from the checkpoint's update.
   EXPECT_EQ(report["ppo_iterations"], 6);
-  EXPECT_EQ(report["checkpoint"]["replay_transitions"], 6 * 256);
+  // A learner update that expired (outcomes that never came within 5 s) learned from fewer
+  // steps: the learner's log says which, for a failure seen once under a loaded machine.
+  EXPECT_EQ(report["checkpoint"]["replay_transitions"], 6 * 256)
+      << "abandoned steps " << report.value("ppo_abandoned_steps", -1.0) << "\n"
+      << report.dump(1) << "\n" << ReadText(out + "/logs/learner.log")
+      << ReadText(out + "-train.log");
+  EXPECT_EQ(report["ppo_abandoned_steps"], 0);
   ASSERT_EQ(report.value("resumes", nlohmann::json::array()).size(), 1U) << report.dump(1);
   EXPECT_EQ(report["resumes"][0]["identical"], true);
   EXPECT_EQ(report["restarted_services"][0], "learner (exit -9)");

@@ -76,7 +76,8 @@ class PpoHostedLearner final : public HostedLearner {
       AfterUpdate(*stats);
       return true;
     }
-    return host_->Quota() > 0;  // an expired batch with nothing to learn from starts again
+    PublishCounters(nullptr);  // an expired batch with nothing to learn from counts too
+    return host_->Quota() > 0;  // and starts again
   }
 
   LearnerState Checkpoint(const CheckpointPoint& point,
@@ -127,7 +128,9 @@ class PpoHostedLearner final : public HostedLearner {
     return {{"ppo_iterations", static_cast<double>(iterations_done_.load())},
             {"ppo_version", static_cast<double>(version_.load())},
             {"ppo_entropy", last_entropy_.load()},
-            {"ppo_kl", last_kl_.load()}};
+            {"ppo_kl", last_kl_.load()},
+            {"ppo_abandoned_steps", static_cast<double>(abandoned_steps_.load())},
+            {"ppo_expired_updates", static_cast<double>(expired_updates_.load())}};
   }
 
  private:
@@ -144,6 +147,8 @@ class PpoHostedLearner final : public HostedLearner {
   void PublishCounters(const PpoUpdateStats* stats) {
     iterations_done_ = host_->Learner().Iterations();
     version_ = host_->Learner().Version();
+    abandoned_steps_ = host_->Counters().abandoned_steps;
+    expired_updates_ = host_->Counters().expired_updates;
     if (stats != nullptr) {
       last_entropy_ = stats->entropy;
       last_kl_ = stats->kl;
@@ -176,6 +181,9 @@ class PpoHostedLearner final : public HostedLearner {
   std::atomic<unsigned> version_{0};
   std::atomic<double> last_entropy_{0.0};
   std::atomic<double> last_kl_{0.0};
+  // Since the last restore: steps acted whose outcome never came, and the partial updates.
+  std::atomic<int64_t> abandoned_steps_{0};
+  std::atomic<int64_t> expired_updates_{0};
 };
 
 }  // namespace

@@ -32,6 +32,10 @@ void ReportBuilder::AddTraining(const TrainingTally& tally, double train_s, uint
   if (streaming_) {
     report_["streamed_steps"] = tally.streamed_steps;
     report_["ppo_iterations"] = learners.Sum("ppo_iterations");
+    // Acted steps whose outcome never came (an attempt abandoned after a fault): the update
+    // that waited for them went on without them.
+    report_["ppo_abandoned_steps"] = learners.Sum("ppo_abandoned_steps");
+    report_["ppo_expired_updates"] = learners.Sum("ppo_expired_updates");
   }
   report_["episodes"] = tally.episodes_done;
   report_["train_s"] = tally.train_s_before + train_s;
