@@ -12,7 +12,7 @@
 namespace pursuit::learn {
 
 namespace {
-constexpr std::string_view kMagic = "pursuit-checkpoint 1\n";
+constexpr std::string_view kDescriptionMagic = "pursuit-checkpoint 1\n";
 constexpr size_t kMaxDescription = 16U << 20U;  // an experiment file is a few kB
 }  // namespace
 
@@ -25,15 +25,15 @@ std::string DescribeCheckpoint(const CheckpointDescription& d, const std::string
                             {"action_low", d.action_low},
                             {"action_high", d.action_high}};
   const std::string text = j.dump();
-  std::string out(kMagic);
+  std::string out(kDescriptionMagic);
   out += std::to_string(text.size()) + "\n" + text;
   out += learner_bytes;
   return out;
 }
 
 DescribedCheckpoint SplitCheckpoint(std::string_view bytes) {
-  if (!bytes.starts_with(kMagic)) return {std::nullopt, bytes};
-  const size_t digits_at = kMagic.size();
+  if (!bytes.starts_with(kDescriptionMagic)) return {std::nullopt, bytes};
+  const size_t digits_at = kDescriptionMagic.size();
   const size_t newline = bytes.find('\n', digits_at);
   if (newline == std::string_view::npos || newline == digits_at || newline - digits_at > 9) {
     throw CheckpointFormatError("checkpoint description: its length is missing");
@@ -71,9 +71,9 @@ std::optional<CheckpointDescription> ReadCheckpointDescription(const std::string
   if (!in) throw core::UsageError("checkpoint " + path + ": cannot open");
   // Only the description is read: the learner's bytes after it (a replay buffer among them) can
   // be many megabytes, and whoever acts with the checkpoint reads them anyway.
-  std::string head(kMagic.size(), '\0');
+  std::string head(kDescriptionMagic.size(), '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  if (!in || head != kMagic) return std::nullopt;
+  if (!in || head != kDescriptionMagic) return std::nullopt;
   std::string length_line;
   std::getline(in, length_line);
   size_t length = 0;

@@ -17,7 +17,8 @@ namespace pursuit::learn {
 
 namespace {
 
-constexpr char kMagic[8] = {'P', 'U', 'R', 'S', 'P', 'P', 'O', '\0'};
+// The file starts with kPpoMagic and its terminating NUL.
+constexpr std::size_t kPpoMagicBytes = kPpoMagic.size() + 1;
 // Version 2 adds the configuration section "CONF" after the version; version 1 had none.
 constexpr uint32_t kFormatVersion = 2;
 constexpr uint32_t kConfiglessFormatVersion = 1;
@@ -284,9 +285,9 @@ namespace {
 
 // Magic and format version; returns the version (kConfiglessFormatVersion or kFormatVersion).
 uint32_t ReadHeader(std::istream& in) {
-  char magic[sizeof(kMagic)] = {};
+  char magic[kPpoMagicBytes] = {};
   in.read(magic, sizeof(magic));
-  if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) {
+  if (!in || std::memcmp(magic, kPpoMagic.data(), kPpoMagicBytes) != 0) {
     throw CheckpointFormatError("PPO checkpoint: bad magic, this is not a PPO learner checkpoint");
   }
   const auto format = codec::ReadPod<uint32_t>(in, "format version");
@@ -413,7 +414,7 @@ std::string SizeDifferences(const PpoConfig& stored, const PpoConfig& mine) {
 }  // namespace
 
 void PpoLearner::Serialize(std::ostream& out) const {
-  out.write(kMagic, sizeof(kMagic));
+  out.write(kPpoMagic.data(), kPpoMagicBytes);
   codec::WritePod<uint32_t>(out, kFormatVersion);
   WriteConfig(out, config_);
   nets_.Serialize(out);

@@ -11,19 +11,13 @@
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/transport/dds_profile.hpp"
+#include "pursuit/transport/qos.hpp"
 #include "pursuit/transport/shm_cleanup.hpp"
 
 namespace pursuit::transport {
 
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-namespace {
-eprosima::fastrtps::Duration_t Seconds(double s) {
-  const auto whole = static_cast<int32_t>(s);
-  return {whole, static_cast<uint32_t>((s - whole) * 1e9)};
-}
-}  // namespace
 
 namespace {
 // Intra-process delivery calls a reader's listener inside the writer's write(). Services do their
@@ -86,8 +80,8 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
         ChooseParticipantId(options.domain_id, "/dev/shm", static_cast<int>(::getpid() % 120));
   }
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
-  discovery.leaseDuration = Seconds(options.lease_s);
-  discovery.leaseDuration_announcementperiod = Seconds(options.announcement_s);
+  discovery.leaseDuration = DdsDuration(options.lease_s);
+  discovery.leaseDuration_announcementperiod = DdsDuration(options.announcement_s);
   participant_ =
       dds::DomainParticipantFactory::get_instance()->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {

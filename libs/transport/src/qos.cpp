@@ -4,11 +4,12 @@ namespace pursuit::transport {
 
 namespace dds = eprosima::fastdds::dds;
 
-namespace {
-eprosima::fastrtps::Duration_t Seconds(double s) {
-  const auto whole = static_cast<int32_t>(s);
-  return {whole, static_cast<uint32_t>((s - whole) * 1e9)};
+eprosima::fastrtps::Duration_t DdsDuration(double seconds) {
+  const auto whole = static_cast<int32_t>(seconds);
+  return {whole, static_cast<uint32_t>((seconds - whole) * 1e9)};
 }
+
+namespace {
 
 template <typename Qos>
 void Limit(Qos& qos, int instances, int per_instance) {
@@ -59,9 +60,9 @@ void Apply(Purpose purpose, Qos& qos) {
       qos.history().depth = 1;
       Limit(qos, kMaxServicesPerDomain, 1);
       qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
-      qos.liveliness().lease_duration = Seconds(kLivelinessLeaseS);
-      qos.liveliness().announcement_period = Seconds(kLivelinessLeaseS / 4.0);
-      qos.deadline().period = Seconds(4.0 * kHeartbeatPeriodS);
+      qos.liveliness().lease_duration = DdsDuration(kLivelinessLeaseS);
+      qos.liveliness().announcement_period = DdsDuration(kLivelinessLeaseS / 4.0);
+      qos.deadline().period = DdsDuration(4.0 * kHeartbeatPeriodS);
       break;
     case Purpose::kRequest:
       qos.history().depth = 32;

@@ -6,15 +6,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "read_file.hpp"
+
 namespace pursuit::core {
 namespace {
 
-std::string Slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::Slurp;
 
 TEST(AtomicFile, ReplacesContentAndLeavesNoTemporary) {
   const auto dir = std::filesystem::temp_directory_path() / "pursuit_atomic_test";

@@ -15,18 +15,14 @@
 #include <stdexcept>
 
 #include "pursuit/core/sha256.hpp"
+#include "read_file.hpp"
 
 namespace pursuit::core {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::Slurp;
 
 void WriteRaw(const fs::path& p, const std::string& content) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);

@@ -21,6 +21,9 @@ enum class Purpose {
 eprosima::fastdds::dds::DataWriterQos WriterQos(Purpose purpose);
 eprosima::fastdds::dds::DataReaderQos ReaderQos(Purpose purpose);
 
+// Seconds as a DDS duration (leases, deadlines, heartbeat periods).
+eprosima::fastrtps::Duration_t DdsDuration(double seconds);
+
 // Resource limits, set on purpose: Fast DDS's defaults allow 10 instances (keys) per topic, so
 // the 11th env's control samples (keyed by env id) and the 11th service's heartbeats (keyed by
 // service id) were rejected, and their episodes stalled until their leases ran out.
