@@ -12,6 +12,7 @@
 
 #include "pursuit/robots/head/head_env.hpp"
 #include "../sim_test_util.hpp"
+#include "quiet_static.hpp"
 
 namespace pursuit::sim {
 namespace {
@@ -22,12 +23,7 @@ using testing::Truth;
 
 constexpr double kDeg = M_PI / 180.0;
 
-HeadScenarioConfig QuietStatic() {
-  HeadScenarioConfig c = DefaultHeadScenario("head/static");
-  c.camera.noise_std = 0.0;
-  c.hand.shuffle = false;
-  return c;
-}
+using testing::QuietStatic;
 
 TEST(HeadEnv, GroundTruthNames) {
   HeadEnv env(DefaultHeadScenario("head/swing"));

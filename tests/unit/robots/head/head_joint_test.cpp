@@ -10,6 +10,7 @@
 #include "head_world.hpp"
 #include "pursuit/robots/head/head_env.hpp"
 #include "../sim_test_util.hpp"
+#include "quiet_static.hpp"
 
 namespace pursuit::sim {
 namespace {
@@ -17,12 +18,7 @@ namespace {
 using testing::Step;
 using testing::Truth;
 
-HeadScenarioConfig QuietStatic() {
-  HeadScenarioConfig c = DefaultHeadScenario("head/static");
-  c.camera.noise_std = 0.0;
-  c.hand.shuffle = false;
-  return c;
-}
+using testing::QuietStatic;
 
 double Angle(const Env& env) { return Truth(env, "joint_angle_rad"); }
 
