@@ -39,21 +39,25 @@ struct Services {
   }
 };
 
-// Waits (up to 120 s) until the simulator with `pid` on `domain` has stepped an episode. Each
-// status query listens 1.5 s: a fresh participant must discover the services before it hears
-// their heartbeats (every 0.25 s). It used to listen 0.3 s: under the sanitizers, beside other
-// tests, 220 s of such queries never saw the simulator step in one CI run.
-bool SimulatorSteps(const std::string& domain, pid_t pid) {
-  bool stepped = false;
+// Waits (up to 120 s) until a simulator on `domain` (the one with `pid`, when given) has
+// stepped an episode, and returns its pid (0 if none did). Each status query listens 1.5 s: a
+// fresh participant must discover the services before it hears their heartbeats (every
+// 0.25 s). It used to listen 0.3 s: under the sanitizers, beside other tests, 220 s of such
+// queries never saw the simulator step in one CI run.
+pid_t SteppedSimulator(const std::string& domain, pid_t pid = 0) {
+  pid_t stepped = 0;
   StatusUntil(
       domain, "--json",
       [&](const std::string& out) {
         const auto start = out.find('[');
         if (start == std::string::npos) return false;
         for (const auto& s : nlohmann::json::parse(out.substr(start))) {
-          if (s["pid"] == pid && s["counters"]["steps"].get<double>() > 0) stepped = true;
+          if (s["kind"] == "simulator" && (pid == 0 || s["pid"] == pid) &&
+              s["counters"]["steps"].get<double>() > 0) {
+            stepped = s["pid"].get<pid_t>();
+          }
         }
-        return stepped;
+        return stepped != 0;
       },
       120.0);
   return stepped;
@@ -70,7 +74,7 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
                      out + "-train.log");
   // Once the first simulator runs episodes, kill it without warning.
   const pid_t victim = services.processes[0].Pid();
-  ASSERT_TRUE(SimulatorSteps("146", victim)) << "the simulator never started an episode";
+  ASSERT_EQ(SteppedSimulator("146", victim), victim) << "the simulator never started an episode";
   const auto killed_at = std::chrono::system_clock::now();
   services.processes[0].Signal(SIGKILL);
   const auto rc = train.Wait(120.0);
@@ -101,7 +105,7 @@ TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
                       "scenarios.head/swing.episode_s=60"},
                      out + "-train.log");
   const pid_t victim = services.processes[0].Pid();
-  ASSERT_TRUE(SimulatorSteps("190", victim)) << "the simulator never started an episode";
+  ASSERT_EQ(SteppedSimulator("190", victim), victim) << "the simulator never started an episode";
   const auto stopped_at = std::chrono::system_clock::now();
   services.processes[0].Signal(SIGSTOP);
   // Hung for 4 s: past the 2 s of heartbeats after which it is dropped, short of the 10 s
@@ -197,20 +201,7 @@ TEST(Faults, APpoRunLearnsOnWithoutTheStepsOfAKilledSimulatorAndCountsThem) {
                       "services.slots=2", "--set", "ppo.iterations=40", "--set",
                       "ppo.timesteps_per_batch=256"},
                      train_log);
-  pid_t victim = 0;
-  StatusUntil(
-      "232", "--json",
-      [&](const std::string& status) {
-        const auto start = status.find('[');
-        if (start == std::string::npos) return false;
-        for (const auto& s : nlohmann::json::parse(status.substr(start))) {
-          if (s["kind"] == "simulator" && s["counters"]["steps"].get<double>() > 0) {
-            victim = s["pid"].get<pid_t>();
-          }
-        }
-        return victim != 0;
-      },
-      120.0);
+  const pid_t victim = SteppedSimulator("232");
   ASSERT_NE(victim, 0) << "no simulator stepped\n" << ReadText(train_log);
   ASSERT_EQ(kill(victim, SIGKILL), 0);
   const auto rc = train.Wait(240.0);
