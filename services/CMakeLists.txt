@@ -71,6 +71,7 @@ target_link_libraries(pursuit_evaluator_service
 add_library(pursuit_coordinator_service STATIC
   coordinator/src/checkpoint_client.cpp
   coordinator/src/coordinator.cpp
+  coordinator/src/episode_log.cpp
   coordinator/src/eval_curve.cpp
   coordinator/src/experience_publisher.cpp
   coordinator/src/learner_watch.cpp

@@ -6,6 +6,12 @@
 // episodes and 5 and -13 for the hard-wired wander (docs/results/mobile.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "../integration/test_support.hpp"
 
 namespace pursuit::testing {
@@ -31,6 +37,30 @@ TEST(WfnnWander, LearnedWanderingEarnsMoreThanItsStartAndTheHardwiredWander) {
   const std::string logs =
       ReadText(out + "/logs/simulator-0.log") + ReadText(out + "/logs/simulator-1.log");
   EXPECT_NE(logs.find("infra-red veto"), std::string::npos);
+
+  // The training episodes' own figures (episodes.csv, report.json's training_figures): 16 rows,
+  // 8 bins of 2 episodes in id order, whose returns average to metrics.csv's batches of 4.
+  const std::string csv = ReadText(out + "/episodes.csv");
+  EXPECT_EQ(csv.rfind("episode,steps,return,minutes,distance_per_min,vetoes_per_min,", 0), 0u)
+      << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 17) << csv;
+  const auto& bins = report["training_figures"]["bins"];
+  ASSERT_EQ(bins.size(), 8u) << report["training_figures"].dump(1);
+  double vetoes = 0.0;
+  for (const auto& b : bins) {
+    EXPECT_EQ(b["episodes"], 2);
+    EXPECT_GT(b["distance_per_min"].get<double>(), 0.0);
+    vetoes += b["vetoes_per_min"].get<double>();
+  }
+  EXPECT_GT(vetoes, 0.0);
+  const std::string metrics = ReadText(out + "/metrics.csv");
+  const size_t row = metrics.find('\n') + 1;  // the first batch: episodes 0-3
+  std::vector<double> cells;
+  std::stringstream first_row(metrics.substr(row, metrics.find('\n', row) - row));
+  for (std::string cell; std::getline(first_row, cell, ',');) cells.push_back(std::stod(cell));
+  ASSERT_GE(cells.size(), 4u) << metrics;
+  EXPECT_NEAR((bins[0]["mean_return"].get<double>() + bins[1]["mean_return"].get<double>()) / 2,
+              cells[3], 1e-3 * (1.0 + std::abs(cells[3])));
 }
 
 }  // namespace

@@ -96,6 +96,16 @@ class MobileScenario final : public Scenario {
   std::unique_ptr<Evaluation> MakeEvaluation(int repeats) const override {
     return std::make_unique<MobileEvaluation>(repeats, ControlPeriodS());
   }
+  std::vector<std::string> EpisodeFigureNames() const override {
+    return {"minutes", "distance_per_min", "vetoes_per_min", "collisions_per_min", "smoothness",
+            "success"};
+  }
+  std::vector<double> EpisodeFigures(const coord::CompletedEpisode& episode) const override {
+    const eval::MobileEpisodeResult r = eval::MobileResultOf(episode, ControlPeriodS());
+    const double per_min = r.minutes > 0.0 ? 1.0 / r.minutes : 0.0;
+    return {r.minutes,         r.distance_m * per_min, r.vetoes * per_min,
+            r.collisions * per_min, r.smoothness,     r.success ? 1.0 : 0.0};
+  }
   bool RecordsImages() const override { return true; }
   nlohmann::json Trace(const coord::CompletedEpisode& episode,
                        const std::map<uint32_t, cv::Mat>& images) const override {

@@ -124,6 +124,29 @@ void WriteEvalCurve(coord::RunDirectory& run, const nlohmann::json& c, std::ostr
                      {{head ? "lag" : "success", steps, head ? lag : success, {20, 20, 200}}});
   md << "![evaluation during training](eval_curve.png)\n\n";
 }
+// training_figures: each figure's mean per bin of training episodes (exploration included),
+// against the episodes done by the bin's end, one plot per figure.
+void WriteTrainingFigures(coord::RunDirectory& run, const nlohmann::json& f,
+                          std::ostringstream& md) {
+  const auto& bins = f["bins"];
+  if (bins.empty() || f["names"].empty()) return;
+  md << "## Training episodes (means over " << bins.size()
+     << " consecutive bins, exploration included; every episode in episodes.csv)\n\n";
+  for (const auto& name : f["names"]) {
+    const std::string n = name.get<std::string>();
+    std::vector<double> x;
+    std::vector<double> y;
+    for (const auto& b : bins) {
+      x.push_back(b["last_episode"].get<double>() + 1.0);
+      y.push_back(b[n].get<double>());
+    }
+    const std::string file = "training_" + n + ".png";
+    eval::WritePlotPng(run.File(file), {n + " during training", "episodes", n},
+                       {{n, x, y, {30, 30, 190}}});
+    md << "![" << n << "](" << file << ")\n";
+  }
+  md << "\n";
+}
 }  // namespace
 
 void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
@@ -165,6 +188,7 @@ void WriteHumanReport(coord::RunDirectory& run, const nlohmann::json& report,
          << "![episodes per iteration](training_episodes_per_iteration.png)\n\n";
     }
   }
+  if (report.contains("training_figures")) WriteTrainingFigures(run, report["training_figures"], md);
   if (report.contains("eval_curve")) WriteEvalCurve(run, report["eval_curve"], md);
   if (report.contains("eval_by_policy")) {
     md << "## Evaluation\n\n";

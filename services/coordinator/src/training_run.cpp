@@ -10,6 +10,7 @@
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
 #include "pursuit/core/seeding.hpp"
+#include "pursuit/robots/registry.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -58,6 +59,10 @@ TrainingRun::TrainingRun(transport::Participant& participant, const Experiment& 
       bar_(streaming_ ? "train (ppo iterations)" : "train",
            streaming_ ? experiment.learner.ppo_iterations : episode_count_),
       metrics_(run, streaming_),
+      train_scenario_(robots::Robots().Build(
+          experiment.train.scenario, ScenarioOverrides(experiment, experiment.train.scenario),
+          "run")),
+      episodes_(run, train_scenario_->EpisodeFigureNames()),
       eval_curve_(participant, id_ + "-curve", experiment, wall_, stop,
                   run.File("best.learner")) {}
 
@@ -124,6 +129,13 @@ void TrainingRun::LoadLedger() {
   tally_ = TrainingTally::FromLedger(ledger, resumed_);
   metrics_.Resume(static_cast<size_t>(tally_.metrics_rows), options_.resume->seq,
                   tally_.episodes_done);
+  const size_t moved = episodes_.Resume(tally_.DoneIds());
+  if (moved > 0) {
+    core::Logger("coordinator")
+        ->warn("episodes.csv: {} row(s) of episodes the checkpoint did not count moved to "
+               "episodes-discarded.csv (they run again)",
+               moved);
+  }
 }
 
 std::vector<coord::EpisodeSpec> TrainingRun::PlanEpisodes() const {
@@ -213,6 +225,7 @@ void TrainingRun::OnEpisode(coord::CompletedEpisode&& ep) {
   const uint64_t episode = ep.key.episode_id;
   const uint64_t steps = ep.transitions.size();
   if (!ep.failed) {
+    episodes_.Append(ep, train_scenario_->EpisodeFigures(ep));
     if (sync_replay_) {
       publisher_.Hold(episode, std::move(ep.transitions));
     } else if (!streaming_) {
@@ -392,6 +405,7 @@ nlohmann::json TrainingRun::Report(double train_s) {
   // eval.keep_best: the best-scoring checkpoint of the periodic evaluations, else the last one.
   const std::string best = experiment_.eval.keep_best ? eval_curve_.BestCheckpointPath() : "";
   if (experiment_.eval.keep_best) report.AddBestCheckpoint(eval_curve_.BestCheckpointJson());
+  report.AddTrainingFigures(episodes_.Training());
   EnterPhase("final evaluation");
   report.Evaluate(participant_, id_ + "-eval", best.empty() ? checkpoint : best, stop_);
   EnterPhase("report");

@@ -94,6 +94,14 @@ class Scenario {
   virtual bool RecordsImages() const { return false; }
   // Adds robot-specific fields to report.json's eval_curve (the points of eval.every).
   virtual void DescribeEvalCurve(nlohmann::json& curve) const { (void)curve; }
+  // Figures of one training episode, exploration included, for episodes.csv and report.json's
+  // training_figures (the mobile robot's vetoes per minute "as learning continues"): the names,
+  // fixed per scenario, and one value per name for an episode. None by default.
+  virtual std::vector<std::string> EpisodeFigureNames() const { return {}; }
+  virtual std::vector<double> EpisodeFigures(const coord::CompletedEpisode& episode) const {
+    (void)episode;
+    return {};
+  }
 };
 
 class Robot {

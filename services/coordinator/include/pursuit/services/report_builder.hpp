@@ -45,6 +45,10 @@ class ReportBuilder {
                  const RunnerCounters& counters);
   // eval.keep_best: which checkpoint the final evaluation runs (null: none scored, the last).
   void AddBestCheckpoint(const nlohmann::json& best) { report_["best_checkpoint"] = best; }
+  // EpisodeLog::Training(): the train scenario's per-episode figures over training (null: none).
+  void AddTrainingFigures(const nlohmann::json& figures) {
+    if (!figures.is_null()) report_["training_figures"] = figures;
+  }
   // The eval section; `checkpoint`: the trained behaviour's checkpoint to evaluate (the last one,
   // or eval.keep_best's; empty: none). A stop ends it at once; the evaluations done before stay.
   void Evaluate(transport::Participant& participant, const std::string& client_id,

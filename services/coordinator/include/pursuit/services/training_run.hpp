@@ -8,6 +8,7 @@
 //   CheckpointClient     checkpoint writes with the ledger, the resume's restore, the barriers
 //   TrainingTally        what the run counted; the one conversion to and from its ledger
 //   MetricsLog           metrics.csv and the curve for the plots
+//   EpisodeLog           episodes.csv: each training episode's return and robot figures
 //   EvalCurve            eval.every's evaluations of checkpoints during training
 //   ReportBuilder        report.json and the human report
 //
@@ -27,7 +28,9 @@
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/progress_bar.hpp"
 #include "pursuit/services/checkpoint_client.hpp"
+#include "pursuit/robots/robot.hpp"
 #include "pursuit/services/coordinator.hpp"
+#include "pursuit/services/episode_log.hpp"
 #include "pursuit/services/episode_runner.hpp"
 #include "pursuit/services/eval_curve.hpp"
 #include "pursuit/services/experience_publisher.hpp"
@@ -107,6 +110,8 @@ class TrainingRun {
   core::ProgressBar bar_;
   TrainingTally tally_;
   MetricsLog metrics_;
+  std::unique_ptr<robots::Scenario> train_scenario_;  // its per-episode figures
+  EpisodeLog episodes_;
   EvalCurve eval_curve_;
   std::vector<coord::EpisodeSpec> specs_;
   // Streaming runs: the newest batch boundary and the ledger taken there (what a checkpoint of
