@@ -38,6 +38,7 @@ learner:
       # Table 1, with mobile-wander.yaml's settings.
       wander:
         reward: wander
+        gamma: 0.95
         inputs: [C0_0, C0_1, C0_2, C0_3, C0_4, C0_5, C0_6, C1_0, C1_1, C1_2, C1_3, C1_4, C1_5,
                  C1_6, C2_0, C2_1, C2_2, C2_3, C2_4, C2_5, C2_6, C3_0, C3_1, C3_2, C3_3, C3_4,
                  C3_5, C3_6, C4_0, C4_1, C4_2, C4_3, C4_4, C4_5, C4_6, t, r, ts, rs]

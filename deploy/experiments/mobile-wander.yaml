@@ -23,7 +23,7 @@ services:
 learner:
   replay_ratio: 20
   min_replay: 200
-  wfnn: {wires: 9, hidden: 30, learning_rate: 0.003, gamma: 0.9, smoothing: 0.01,
+  wfnn: {wires: 9, hidden: 30, learning_rate: 0.003, gamma: 0.95, smoothing: 0.01,
          update: advantage, advantage_k_per_second: 3.0, exploration_std: 0.3,
          inputs: [C0_0, C0_1, C0_2, C0_3, C0_4, C0_5, C0_6, C1_0, C1_1, C1_2, C1_3, C1_4, C1_5,
                   C1_6, C2_0, C2_1, C2_2, C2_3, C2_4, C2_5, C2_6, C3_0, C3_1, C3_2, C3_3, C3_4,
