@@ -12,6 +12,7 @@
 #include "pursuit/robots/registry.hpp"
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/sample_limits.hpp"
+#include "pursuit/services/step_order.hpp"
 #include "pursuit/services/topics.hpp"
 
 namespace pursuit::services {
@@ -126,10 +127,9 @@ struct EpisodeRunner::RunState {
   // What the rows of an open attempt must be: the step of the next, the sizes of their features
   // and of the actions in their step results (-1: not known, the scenario could not be built).
   struct RowsSoFar {
-    uint32_t next_step = 0;
+    StepOrder order;  // the next step, and the perception writer of its first row
     int features = -1;
     int action = -1;
-    transport::WriterId writer = 0;  // of its first row (0: none yet)
   };
   coord::EpisodeScheduler scheduler;
   coord::TransitionAssembler assembler;
@@ -218,7 +218,7 @@ void EpisodeRunner::Schedule(RunState& state, double now) {
     state.assembler.Expect(key, a.env_id);
     state.env_of[key] = a.env_id;
     const auto [features, action] = SizesOf(a.spec);
-    state.rows[key] = {0, features, action, 0};
+    state.rows[key] = {StepOrder(), features, action};
     state.running[key] = a;
     Dispatch(a);
   }
@@ -280,9 +280,9 @@ bool EpisodeRunner::Admissible(RunState& state, const msg::ObservationRow& row,
   const msg::StepResult& result = row.result();
   // The rows of an attempt come in step order, one per step; a scenario that could not start
   // ends its attempt with a row of step 1.
-  const bool start_failed = so_far.next_step == 0 && row.step() == 1 && result.present() &&
+  const bool start_failed = so_far.order.NothingTaken() && row.step() == 1 && result.present() &&
                             result.status() != 0 && !row.has_features();
-  if (row.step() < so_far.next_step) {
+  if (so_far.order.IsRepeat(row.step())) {
     ++repeated_rows_;
     return false;
   }
@@ -294,8 +294,8 @@ bool EpisodeRunner::Admissible(RunState& state, const msg::ObservationRow& row,
   const bool finite = AllFinite(row.features()) && std::isfinite(result.reward()) &&
                       AllFinite(result.action());
   // An attempt's rows come from one writer: the perception that sent its first.
-  const bool same_writer = so_far.writer == 0 || so_far.writer == writer;
-  if (so_far.next_step == 0 && row.step() > 0 && !start_failed && sizes_ok && finite &&
+  const bool same_writer = so_far.order.FromItsWriter(writer);
+  if (so_far.order.NothingTaken() && row.step() > 0 && !start_failed && sizes_ok && finite &&
       same_writer) {
     // The attempt's first rows went to the other readers but not to this one (its reader matched
     // the observation writer after they were sent). Every later row would be refused until the
@@ -308,19 +308,19 @@ bool EpisodeRunner::Admissible(RunState& state, const msg::ObservationRow& row,
     }
     return false;
   }
-  if ((row.step() != so_far.next_step && !start_failed) || !sizes_ok || !finite || !same_writer) {
+  if ((!so_far.order.IsNext(row.step()) && !start_failed) || !sizes_ok || !finite ||
+      !same_writer) {
     if (LogThisRefusal(++refused_rows_)) {
       core::Logger("runner")->warn(
           "refusing a row of episode {} attempt {}: step {} (expected {}), {} feature(s) "
           "(expected {}), {} action value(s) (expected {}){}{}",
-          row.episode_id(), row.attempt(), row.step(), so_far.next_step, row.features().size(),
+          row.episode_id(), row.attempt(), row.step(), so_far.order.Next(), row.features().size(),
           so_far.features, result.action().size(), so_far.action,
           finite ? "" : ", NaN/inf values", same_writer ? "" : ", from another writer");
     }
     return false;
   }
-  so_far.next_step = row.step() + 1;
-  so_far.writer = writer;
+  so_far.order.Take(row.step(), writer);
   return true;
 }
 

@@ -183,17 +183,17 @@ bool LearnerService::Fits(const msg::Transition& t, int observation_size, size_t
 bool LearnerService::NextStepOf(EnvEpisode& episode, const PendingObservation& obs) {
   const msg::ObservationRow& row = obs.row;
   // A repeated or skipped step, or a row that claims another simulator than the episode's.
-  if (row.step() != episode.next_step || obs.simulator_id != episode.command.simulator_id()) {
+  if (!episode.rows.IsNext(row.step()) ||
+      obs.simulator_id != episode.command.simulator_id()) {
     ++out_of_order_observations_;
     return false;
   }
   // An episode's rows come from one writer, the perception that sent its first.
-  if (episode.writer != 0 && obs.writer != episode.writer) {
+  if (!episode.rows.FromItsWriter(obs.writer)) {
     ++foreign_observations_;
     return false;
   }
-  episode.writer = obs.writer;
-  episode.next_step = row.step() + 1;
+  episode.rows.Take(row.step(), obs.writer);
   episode.last_used = ++tick_;
   return true;
 }
@@ -344,7 +344,7 @@ void LearnerService::OnCommand(msg::EpisodeCommand&& command) {
       it != commands_.end() && it->second.command.episode_id() == command.episode_id();
   if (command.stop()) {  // the attempt it names acts no more
     if (same_episode && it->second.command.attempt() == command.attempt()) {
-      it->second.next_step = kMaxEpisodeSteps;
+      it->second.rows.CloseAt(kMaxEpisodeSteps);
     }
     return;
   }
@@ -357,8 +357,7 @@ void LearnerService::OnCommand(msg::EpisodeCommand&& command) {
     it = commands_.emplace(key, EnvEpisode{}).first;
   }
   it->second.command = std::move(command);
-  it->second.next_step = 0;
-  it->second.writer = 0;
+  it->second.rows = StepOrder();
   it->second.last_used = ++tick_;
   // Only a command makes a waiting row actionable, and only that command's rows: the others
   // stay where they are (a flood of rows nobody commands costs one pass per accepted command,

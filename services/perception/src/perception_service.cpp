@@ -117,20 +117,19 @@ PerceptionService::EnvState* PerceptionService::InStepOrder(const msg::SensorRow
     // extractor, made fresh for its first frame.
     if (envs_.size() >= kMaxExtractors) Evict();
     EnvState state;
-    state.next_step = row.step();
-    state.writer = writer;
+    state.rows = StepOrder(row.step());
     it = envs_.emplace(key, std::move(state)).first;
   }
   EnvState& env = it->second;
-  if (writer != env.writer) {  // the attempt's frames come from its simulator's writer only
+  if (!env.rows.FromItsWriter(writer)) {  // its frames come from its simulator's writer only
     ++foreign_;
     return nullptr;
   }
-  if (row.step() != env.next_step) {
+  if (!env.rows.IsNext(row.step())) {
     ++out_of_order_;
     return nullptr;
   }
-  env.next_step = row.step() + 1;
+  env.rows.Take(row.step(), writer);
   env.last_used = ++tick_;
   ++env.frames;
   return &env;

@@ -4,5 +4,5 @@ pursuit_add_gtest(pursuit_learner_host_tests LABEL unit TIMEOUT 120
   LIBS pursuit::services)
 
 pursuit_add_gtest(pursuit_sample_checks_tests LABEL unit
-  SOURCES sample_checks_test.cpp
+  SOURCES sample_checks_test.cpp step_order_test.cpp
   LIBS pursuit::services)

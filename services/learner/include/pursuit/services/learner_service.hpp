@@ -34,6 +34,7 @@
 #include "pursuit/msg/learnerPubSubTypes.h"
 #include "pursuit/services/action_batches.hpp"
 #include "pursuit/services/attempt_history.hpp"
+#include "pursuit/services/step_order.hpp"
 #include "pursuit/services/experiment.hpp"
 #include "pursuit/services/service.hpp"
 #include "pursuit/services/status_board.hpp"
@@ -102,9 +103,8 @@ class LearnerService final : public Service {
   // the least recently used goes first.
   struct EnvEpisode {
     msg::EpisodeCommand command;
-    uint32_t next_step = 0;
+    StepOrder rows;  // the perception writer of its first row acted on, and the next step
     uint64_t last_used = 0;
-    transport::WriterId writer = 0;  // of its first row acted on (0: none yet)
   };
   using EnvOfRun = std::pair<uint32_t, std::string>;  // env id, owner
   std::map<EnvOfRun, EnvEpisode> commands_;

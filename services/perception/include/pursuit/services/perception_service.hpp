@@ -24,6 +24,7 @@
 #include "pursuit/robots/robot.hpp"
 #include "pursuit/services/service.hpp"
 #include "pursuit/services/status_board.hpp"
+#include "pursuit/services/step_order.hpp"
 #include "pursuit/transport/routed_writers.hpp"
 
 namespace pursuit::services {
@@ -61,10 +62,9 @@ class PerceptionService final : public Service {
   struct EnvState {
     const robots::Robot* robot = nullptr;  // of its first frame; with it, its extractor
     std::unique_ptr<robots::FeatureExtractor> extractor;
-    uint32_t next_step = 0;
+    StepOrder rows;  // its simulator's writer, which sent its first row, and the next step
     uint64_t last_used = 0;  // tick of its last row, for eviction
     uint64_t frames = 0;     // rows taken in step order
-    transport::WriterId writer = 0;  // its simulator's, which sent its first row
   };
   // The row's attempt's state (made for a new attempt) when the row is the attempt's next step;
   // nullptr, counted, for a row out of step order.
