@@ -63,6 +63,31 @@ TEST(MobileEnv, AnEpisodeIsAFunctionOfItsSeed) {
   EXPECT_EQ(cv::norm(a.Reading().image, b.Reading().image, cv::NORM_L1), 0.0);
 }
 
+// A simulator slot runs training and evaluation episodes one after the other: what ran before
+// must not change an episode, or a run would depend on which slot took which episode.
+TEST(MobileEnv, AnEpisodeDoesNotDependOnTheEpisodesBeforeItInTheSameEnv) {
+  for (const std::string scenario : {"mobile/servo", "mobile/wander"}) {
+    MobileEnv a(BuildMobileScenario(scenario, "", "test"));
+    MobileEnv b(BuildMobileScenario(scenario, "", "test"));
+    b.Reset(3);
+    for (int i = 0; i < 150; ++i) {
+      const double before[2] = {0.9 * std::sin(0.3 * i), 0.8 * std::cos(0.17 * i)};
+      if (b.Step(before).terminated) b.Reset(4 + i);
+    }
+    a.Reset(7);
+    b.Reset(7);
+    for (int i = 0; i < 60; ++i) {
+      const double action[2] = {0.5 * std::cos(0.2 * i), 0.4 * std::sin(0.25 * i)};
+      const auto oa = a.Step(action);
+      const auto ob = b.Step(action);
+      ASSERT_EQ(oa.reward, ob.reward) << scenario << " step " << i;
+      ASSERT_EQ(cv::norm(a.Reading().image, b.Reading().image, cv::NORM_L1), 0.0)
+          << scenario << " step " << i;
+      if (oa.terminated) break;
+    }
+  }
+}
+
 TEST(MobileEnv, AVetoedStepReportsTheActionItExecuted) {
   // Drive straight on until something is close enough for the veto.
   MobileEnv env(BuildMobileScenario("mobile/wander", "layout: {partitions: 0, pillars: 0, ir_invisible_pillars: 0}", "t"));
