@@ -105,8 +105,17 @@ WfnnForward WfnnQFunction::Forward(const Mlp& net, const Eigen::VectorXd& observ
   return f;
 }
 
+Matrix WfnnQFunction::OutputsRowByRow(const Mlp& net, const Matrix& observations) const {
+  const Matrix scaled = ScaleStates(observations);
+  Matrix outputs(scaled.rows(), net.Outputs());
+  for (Eigen::Index r = 0; r < scaled.rows(); ++r) {
+    outputs.row(r) = net.Forward(Matrix(scaled.row(r)));
+  }
+  return outputs;
+}
+
 Matrix WfnnQFunction::GreedyActions(const Mlp& net, const Matrix& observations) const {
-  const Matrix outputs = net.Forward(ScaleStates(observations));
+  const Matrix outputs = OutputsRowByRow(net, observations);
   Matrix actions(observations.rows(), action_size_);
   for (Eigen::Index r = 0; r < outputs.rows(); ++r) {
     const WireSet w = DecodeWires(outputs, r);
@@ -116,7 +125,7 @@ Matrix WfnnQFunction::GreedyActions(const Mlp& net, const Matrix& observations) 
 }
 
 Eigen::VectorXd WfnnQFunction::BestValues(const Mlp& net, const Matrix& observations) const {
-  const Matrix outputs = net.Forward(ScaleStates(observations));
+  const Matrix outputs = OutputsRowByRow(net, observations);
   Eigen::VectorXd best(outputs.rows());
   for (Eigen::Index r = 0; r < outputs.rows(); ++r) {
     best[r] = DecodeWires(outputs, r).values.maxCoeff();

@@ -101,6 +101,35 @@ TEST(WfnnQFunction, ScalesStatesAndMapsActionsIntoBounds) {
   EXPECT_LE(f.wires.actions.cwiseAbs().maxCoeff(), 1.0);
 }
 
+// The learner acts on a batch of rows (one simulator's slots), and how many rows come together
+// depends on timing: a row's action and value must be the same bits as the row's alone, or a run
+// would not repeat. (Eigen's many-row and one-row products differ in the last bits.)
+TEST(WfnnQFunction, ARowsActionIsTheSameInABatchAsAlone) {
+  WfnnConfig config;  // the mobile servo's sizes: 6 state values, 2 actions, 9 wires, 30 hidden
+  config.state_size = 6;
+  config.action_size = 2;
+  config.action_low = {-1.0, -1.0};
+  config.action_high = {1.0, 1.0};
+  config.state_offset.assign(6, 0.0);
+  config.state_scale.assign(6, 1.0);
+  config.wires = 9;
+  config.hidden = 30;
+  const WfnnQFunction q(config);
+  std::mt19937_64 rng(5);
+  const Mlp net = q.MakeNetwork(rng);
+  Matrix batch(4, 6);
+  for (Eigen::Index r = 0; r < batch.rows(); ++r) batch.row(r) = RandomVec(6, rng, 2.0).transpose();
+  const Matrix actions = q.GreedyActions(net, batch);
+  const Eigen::VectorXd values = q.BestValues(net, batch);
+  for (Eigen::Index r = 0; r < batch.rows(); ++r) {
+    const Matrix alone = batch.row(r);
+    EXPECT_TRUE((q.GreedyActions(net, alone).row(0).array() == actions.row(r).array()).all())
+        << "row " << r;
+    EXPECT_EQ(q.BestValues(net, alone)[0], values[r]) << "row " << r;
+    EXPECT_EQ(q.Forward(net, batch.row(r).transpose()).wires.values.maxCoeff(), values[r]);
+  }
+}
+
 TEST(WfnnQFunction, TdLossGradientMatchesFiniteDifferencesThroughTheWireFitter) {
   const WfnnConfig config = SmallConfig();
   const WfnnQFunction q(config);

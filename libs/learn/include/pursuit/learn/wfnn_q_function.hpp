@@ -73,7 +73,7 @@ class WfnnQFunction {
   Eigen::VectorXd ClipToBounds(const Eigen::VectorXd& action) const;
 
   WfnnForward Forward(const Mlp& net, const Eigen::VectorXd& observation) const;
-  // Best wire's action (physical units), one row per observation row: one forward pass.
+  // Best wire's action (physical units), one row per observation row; each row's as if alone.
   Matrix GreedyActions(const Mlp& net, const Matrix& observations) const;
   // max_u Q(x, u) = best wire's q, one entry per observation row.
   Eigen::VectorXd BestValues(const Mlp& net, const Matrix& observations) const;
@@ -95,6 +95,12 @@ class WfnnQFunction {
   const WireFitParams& FitParams() const { return fit_; }
 
  private:
+  // The network's outputs row by row. Eigen computes a product of many rows along another path
+  // than a product of one, and the two differ in the last bits. A row's action must not depend on
+  // which rows came with it (how many slots of a simulator stepped together depends on timing),
+  // or a run would not repeat; one row at a time is also how the updates (Forward) compute it.
+  Matrix OutputsRowByRow(const Mlp& net, const Matrix& observations) const;
+
   int state_size_;
   int action_size_;
   int wires_;
