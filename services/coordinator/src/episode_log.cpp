@@ -1,29 +1,11 @@
 #include "pursuit/services/episode_log.hpp"
 
 #include <algorithm>
-#include <cstdlib>
-#include <sstream>
 
 #include "pursuit/core/atomic_file.hpp"
+#include "pursuit/services/csv_row.hpp"
 
 namespace pursuit::services {
-
-namespace {
-std::vector<double> ParseRow(const std::string& line) {
-  std::vector<double> row;
-  std::stringstream cells(line);
-  std::string cell;
-  while (std::getline(cells, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
-  return row;
-}
-
-std::string FormatRow(const std::vector<double>& row) {
-  std::ostringstream os;
-  os.precision(10);
-  for (size_t i = 0; i < row.size(); ++i) os << (i ? "," : "") << row[i];
-  return os.str();
-}
-}  // namespace
 
 EpisodeLog::EpisodeLog(coord::RunDirectory& run, std::vector<std::string> figure_names)
     : run_(run), columns_{"episode", "steps", "return"} {
@@ -43,7 +25,7 @@ size_t EpisodeLog::Resume(const std::set<uint64_t>& done) {
       header = false;
       continue;
     }
-    std::vector<double> row = ParseRow(line);
+    std::vector<double> row = ParseCsvRow(line);
     if (row.size() == columns_.size() && done.count(static_cast<uint64_t>(row[0])) != 0) {
       kept += line + "\n";
       rows_.push_back(std::move(row));
@@ -54,9 +36,7 @@ size_t EpisodeLog::Resume(const std::set<uint64_t>& done) {
   }
   in.close();
   if (moved_rows > 0) std::ofstream(run_.File("episodes-discarded.csv"), std::ios::app) << moved;
-  std::string header_line;
-  for (size_t i = 0; i < columns_.size(); ++i) header_line += (i ? "," : "") + columns_[i];
-  core::WriteFileAtomic(run_.File("episodes.csv"), header_line + "\n" + kept);
+  core::WriteFileAtomic(run_.File("episodes.csv"), JoinCsvRow(columns_) + "\n" + kept);
   Open(true);
   return moved_rows;
 }
@@ -64,10 +44,7 @@ size_t EpisodeLog::Resume(const std::set<uint64_t>& done) {
 void EpisodeLog::Open(bool append) {
   out_.open(run_.File("episodes.csv"), append ? std::ios::out | std::ios::app
                                               : std::ios::out | std::ios::trunc);
-  if (!append) {
-    for (size_t i = 0; i < columns_.size(); ++i) out_ << (i ? "," : "") << columns_[i];
-    out_ << "\n";
-  }
+  if (!append) out_ << JoinCsvRow(columns_) << "\n";
 }
 
 void EpisodeLog::Append(const coord::CompletedEpisode& episode,
@@ -77,7 +54,7 @@ void EpisodeLog::Append(const coord::CompletedEpisode& episode,
                           static_cast<double>(episode.transitions.size()), episode.total_reward};
   row.insert(row.end(), figures.begin(), figures.end());
   row.resize(columns_.size(), 0.0);
-  out_ << FormatRow(row) << "\n";
+  out_ << JoinCsvRow(row) << "\n";
   out_.flush();  // nothing recorded is lost on a crash
   rows_.push_back(std::move(row));
 }

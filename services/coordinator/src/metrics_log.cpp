@@ -1,10 +1,9 @@
 #include "pursuit/services/metrics_log.hpp"
 
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 
 #include "pursuit/core/logging.hpp"
+#include "pursuit/services/csv_row.hpp"
 
 namespace pursuit::services {
 
@@ -20,11 +19,7 @@ std::vector<std::vector<double>> ReadMetricsRows(const std::string& path) {
       header = false;
       continue;
     }
-    std::vector<double> row;
-    std::stringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
-    rows.push_back(std::move(row));
+    rows.push_back(ParseCsvRow(line));
   }
   return rows;
 }

@@ -41,7 +41,6 @@ class EpisodeLog {
   // report.json's training_figures: {"names", "bins": [{"first_episode", "last_episode",
   // "episodes", "steps", "mean_return", <name>: mean, ...}]}; null without rows.
   nlohmann::json Training() const;
-  const std::vector<std::string>& Columns() const { return columns_; }
 
  private:
   coord::RunDirectory& run_;
