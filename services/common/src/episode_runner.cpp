@@ -56,14 +56,23 @@ std::string EpisodeRunner::NewOwnerId() {
   return MakeServiceId("runner", std::to_string(runners++));
 }
 
-void EpisodeRunner::WaitForCommandReaders() {
+void EpisodeRunner::WaitForMatches() {
   // Commands are volatile: a simulator whose reader has not matched the command writer yet
   // misses the command, and its episode waits out its lease. Simulators and learners read them.
   const size_t readers = peers_.Live("simulator").size() + peers_.Live("learner").size();
-  if (static_cast<size_t>(commands_.MatchedReaders()) >= readers) return;
+  // The learner's observations drive its episodes whether or not this runner reads them yet:
+  // a reader matched after the writer's history (kBatchDepth batches) moved on never sees the
+  // first steps of the run's first episodes, which are then re-run and the steps the learner
+  // acted on lost. Every perception opens that route's writer at start-up (see RoutedWriters).
+  const size_t writers =
+      options_.actor == topics::kLearnerActor ? peers_.Live("perception").size() : 0;
+  const auto matched = [&] {
+    return static_cast<size_t>(commands_.MatchedReaders()) >= readers &&
+           static_cast<size_t>(observations_.MatchedWriters()) >= writers;
+  };
+  if (matched()) return;
   const double until = core::MonotonicSeconds() + 3.0;
-  while (core::MonotonicSeconds() < until &&
-         static_cast<size_t>(commands_.MatchedReaders()) < readers) {
+  while (core::MonotonicSeconds() < until && !matched()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   // Matching is not symmetric in time: a reader may match this writer a little after the writer
@@ -146,7 +155,7 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
   auto log = core::Logger("runner");
   // Rows are queued only while a run is on: those that come between runs are of episodes no
   // longer open.
-  WaitForCommandReaders();
+  WaitForMatches();
   // A new owner per run: rows of an earlier run's episodes (a run restarted after its learner was
   // lost reuses episode ids and attempt numbers) are stale here and to a learner that gets them
   // late, from its topic's history.

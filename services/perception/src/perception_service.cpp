@@ -29,7 +29,11 @@ PerceptionService::PerceptionService(transport::Participant& participant,
                 OnBatches(std::move(b), w);
               },
               SimulatorPartitions(options_.simulators)),
-      status_(participant, ServiceIdentity{id_, "perception", 0}, [this] { return CountersNow(); }) {}
+      status_(participant, ServiceIdentity{id_, "perception", 0}, [this] { return CountersNow(); }) {
+  // The learner's route is read by the learner and by the coordinator, which only watches: made
+  // now, its writer has matched both before the first episode (see RoutedWriters).
+  observations_.Open(topics::kLearnerActor);
+}
 
 Counters PerceptionService::CountersNow() const {
   return {{"frames", static_cast<double>(frames_.load())},

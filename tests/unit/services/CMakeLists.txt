@@ -6,3 +6,8 @@ pursuit_add_gtest(pursuit_learner_host_tests LABEL unit TIMEOUT 120
 pursuit_add_gtest(pursuit_sample_checks_tests LABEL unit
   SOURCES sample_checks_test.cpp step_order_test.cpp
   LIBS pursuit::services)
+
+# Perception's routes, with the service in this process on a private domain.
+pursuit_add_gtest(pursuit_perception_routes_tests LABEL unit TIMEOUT 60
+  SOURCES perception_routes_test.cpp
+  LIBS pursuit::services)

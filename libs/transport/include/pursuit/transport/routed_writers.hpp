@@ -10,6 +10,12 @@
 // topic's QoS is kRouted, transient-local, so the first samples also wait in the writer for the
 // receiver's reader to match instead of being lost.
 //
+// A route known in advance can be opened (Open) before anything is written to it: its writer
+// then matches its readers ahead of the first sample. Readers of one route that are not in lock
+// step (a learner answers observations while the coordinator only watches them) need that: the
+// history is kBatchDepth samples, and a watcher whose reader matched a lazily made writer after
+// the first kBatchDepth samples never saw the first steps of its episodes.
+//
 // Routes are capped (`max_routes`): each is a topic and a writer, and a route name can come
 // from a sample anyone on the domain wrote, so a sender cannot make this object grow without end.
 
@@ -20,6 +26,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -50,6 +57,18 @@ class RoutedWriters {
   }
   RoutedWriters(const RoutedWriters&) = delete;
   RoutedWriters& operator=(const RoutedWriters&) = delete;
+
+  // Makes the route's writer now (on this object's thread) if it has none. False for a new route
+  // beyond max_routes.
+  bool Open(const std::string& route) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (routes_.count(route) != 0) return true;
+    if (routes_.size() >= max_routes_) return false;
+    routes_.insert(route);
+    waiting_.emplace_back(route, std::nullopt);
+    wake_.notify_one();
+    return true;
+  }
 
   // False, and nothing written, for a new route beyond max_routes.
   bool Write(const std::string& route, const Sample& sample) {
@@ -87,7 +106,7 @@ class RoutedWriters {
       // this route from now on comes after them.
       for (auto it = waiting_.begin(); it != waiting_.end();) {
         if (it->first == route) {
-          made->Write(it->second);
+          if (it->second) made->Write(*it->second);
           it = waiting_.erase(it);
         } else {
           ++it;
@@ -105,7 +124,7 @@ class RoutedWriters {
   std::condition_variable wake_;
   bool stopping_ = false;
   std::map<std::string, std::unique_ptr<Writer<PubSubT>>> writers_;
-  std::deque<std::pair<std::string, Sample>> waiting_;
+  std::deque<std::pair<std::string, std::optional<Sample>>> waiting_;  // none: opened only
   std::thread maker_;  // last: started once everything it uses exists
 };
 

@@ -90,8 +90,9 @@ class EpisodeRunner {
   uint64_t DroppedBatches() const { return dropped_batches_; }
 
  private:
-  // Waits (up to 3 s) until every simulator and learner on the domain reads the commands.
-  void WaitForCommandReaders();
+  // Waits (up to 3 s) until every simulator and learner on the domain reads the commands and, for
+  // the learner's observations, this runner reads every perception's.
+  void WaitForMatches();
   // Adds slots of new simulators and re-queues the episodes of simulators that went away.
   void RefreshSimulators(coord::EpisodeScheduler& scheduler);
   // The parts of one Run's loop: assign free slots and expire leases; apply one sample; hand
