@@ -43,7 +43,8 @@ Counters PerceptionService::CountersNow() const {
           {"out_of_order_frames", static_cast<double>(out_of_order_.load())},
           {"foreign_frames", static_cast<double>(foreign_.load())},
           {"refused_batches", static_cast<double>(refused_batches_.load())},
-          {"refused_routes", static_cast<double>(refused_routes_.load())}};
+          {"refused_routes", static_cast<double>(refused_routes_.load())},
+          {"extractors_made", static_cast<double>(extractors_made_.load())}};
 }
 
 void PerceptionService::Refuse(const msg::SensorRow& row, const std::string& error,
@@ -84,6 +85,7 @@ bool PerceptionService::Extract(const msg::SensorRow& row, EnvState& env,
   if (env.robot == nullptr) {
     env.robot = robot;
     env.extractor = robot->MakeFeatureExtractor(options_.features);
+    ++extractors_made_;
   }
   robots::Features features;
   if (!env.extractor->Process(*image, row.proprioception(), features, error)) return false;
@@ -102,9 +104,14 @@ bool PerceptionService::Extract(const msg::SensorRow& row, EnvState& env,
 }
 
 void PerceptionService::Evict() {
-  // A real episode's attempt takes a frame every control step; a sender that floods new attempts
-  // leaves one frame in each. Those go first, then the least recently used.
+  // Finished attempts go first: they only remember their last step, to refuse a late repeat.
+  // Without that, once kMaxExtractors attempts had run, the live attempts were the newcomers
+  // below and evicted one another at every step, each frame with a fresh extractor (a mobile/servo
+  // run with eval.every=4 lost its tracking from episode 44 on, 2026-12-22).
+  // Then newcomers: a real episode's attempt takes a frame every control step; a sender that
+  // floods new attempts leaves one frame in each. Then the least recently used.
   core::EvictFirst(envs_, [](const auto& a, const auto& b) {
+    if (a.second.finished != b.second.finished) return a.second.finished;
     const bool a_newcomer = a.second.frames <= 1;
     const bool b_newcomer = b.second.frames <= 1;
     if (a_newcomer != b_newcomer) return a_newcomer;
@@ -125,6 +132,10 @@ PerceptionService::EnvState* PerceptionService::InStepOrder(const msg::SensorRow
     it = envs_.emplace(key, std::move(state)).first;
   }
   EnvState& env = it->second;
+  if (env.finished) {  // a row after its attempt's terminal one: a repeat, or nobody's
+    ++out_of_order_;
+    return nullptr;
+  }
   if (!env.rows.FromItsWriter(writer)) {  // its frames come from its simulator's writer only
     ++foreign_;
     return nullptr;
@@ -158,6 +169,10 @@ std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorR
     if (!Extract(row, *env, out, error)) Refuse(row, error, out);
   } catch (const std::exception& e) {
     Refuse(row, e.what(), out);
+  }
+  if (out.terminal()) {  // the attempt is over: its extractor goes, its step order stays
+    env->finished = true;
+    env->extractor.reset();
   }
   return out;
 }

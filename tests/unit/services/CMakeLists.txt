@@ -7,7 +7,7 @@ pursuit_add_gtest(pursuit_sample_checks_tests LABEL unit
   SOURCES sample_checks_test.cpp step_order_test.cpp
   LIBS pursuit::services)
 
-# Perception's routes, with the service in this process on a private domain.
-pursuit_add_gtest(pursuit_perception_routes_tests LABEL unit TIMEOUT 60
-  SOURCES perception_routes_test.cpp
+# Perception's routes and extractors, with the service in this process on private domains.
+pursuit_add_gtest(pursuit_perception_service_tests LABEL unit TIMEOUT 60
+  SOURCES perception_routes_test.cpp perception_extractors_test.cpp
   LIBS pursuit::services)

@@ -49,6 +49,9 @@ class PerceptionService final : public Service {
   // Processing of one row: the observation row for it (a refused frame's ends the episode), or
   // none for a row out of its attempt's step order.
   std::optional<msg::ObservationRow> Process(const msg::SensorRow& row, transport::WriterId writer);
+  // What its status lists: frames, refusals by reason, and the extractors made (one per attempt,
+  // or more where an attempt's state was evicted).
+  Counters CountersNow() const;
 
  private:
   // One episode attempt of one run in one env.
@@ -65,13 +68,13 @@ class PerceptionService final : public Service {
     StepOrder rows;  // its simulator's writer, which sent its first row, and the next step
     uint64_t last_used = 0;  // tick of its last row, for eviction
     uint64_t frames = 0;     // rows taken in step order
+    bool finished = false;   // its terminal row was taken: no extractor, refuses later rows
   };
   // The row's attempt's state (made for a new attempt) when the row is the attempt's next step;
   // nullptr, counted, for a row out of step order.
   EnvState* InStepOrder(const msg::SensorRow& row, transport::WriterId writer);
   // Makes room for one more attempt's state (see kMaxExtractors).
   void Evict();
-  Counters CountersNow() const;
   // Extracts the row's features into `out`; false (and `error`) when the frame is refused.
   bool Extract(const msg::SensorRow& row, EnvState& env, msg::ObservationRow& out,
                std::string& error);
@@ -89,6 +92,7 @@ class PerceptionService final : public Service {
   std::atomic<uint64_t> refused_{0};
   std::atomic<uint64_t> not_visible_{0};
   std::atomic<uint64_t> out_of_order_{0};
+  std::atomic<uint64_t> extractors_made_{0};
   std::atomic<uint64_t> foreign_{0};
   std::atomic<uint64_t> refused_batches_{0};
   std::atomic<uint64_t> refused_routes_{0};

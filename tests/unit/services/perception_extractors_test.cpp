@@ -1,0 +1,75 @@
+// Perception keeps one feature extractor per episode attempt, at most kMaxExtractors. Finished
+// attempts make room first: before, once that many attempts had run, the live attempts were
+// the ones evicted, each frame with a fresh extractor, and tracking was lost at every step.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pursuit/msg/controlPubSubTypes.h"
+#include "pursuit/services/perception_service.hpp"
+#include "pursuit/services/sample_limits.hpp"
+#include "pursuit/transport/participant.hpp"
+
+namespace pursuit::services {
+namespace {
+
+constexpr transport::WriterId kSimulatorWriter = 7;
+
+msg::SensorRow HeadFrame(uint32_t env, uint64_t episode, uint32_t step, bool terminal = false) {
+  msg::SensorRow row;
+  row.env_id(env);
+  row.episode_id(episode);
+  row.attempt(0);
+  row.step(step);
+  row.owner("runner-test");
+  row.actor("nobody");
+  row.robot("head");
+  row.terminal(terminal);
+  row.has_frame(true);
+  row.encoding("mono8");
+  row.width(160);
+  row.height(120);
+  row.data(std::vector<uint8_t>(160 * 120, 90));
+  row.proprioception({0.0, 0.0});
+  return row;
+}
+
+double Counter(const PerceptionService& p, const std::string& name) {
+  for (const auto& [key, value] : p.CountersNow()) {
+    if (key == name) return value;
+  }
+  return -1.0;
+}
+
+TEST(PerceptionExtractors, LiveAttemptsKeepTheirExtractorsAfterMoreAttemptsThanTheTableHolds) {
+  transport::Participant participant({170, "perception-extractors-test"});
+  PerceptionService perception(participant, PerceptionOptions{});
+  const uint64_t finished = kMaxExtractors + 44;
+  for (uint64_t e = 0; e < finished; ++e) {
+    ASSERT_TRUE(perception.Process(HeadFrame(0, e, 0), kSimulatorWriter).has_value());
+    ASSERT_TRUE(perception.Process(HeadFrame(0, e, 1, true), kSimulatorWriter).has_value());
+  }
+  EXPECT_EQ(Counter(perception, "extractors_made"), static_cast<double>(finished));
+
+  // Two live attempts, their frames interleaved as two slots of a simulator send them.
+  for (uint32_t step = 0; step < 10; ++step) {
+    for (uint32_t env : {1U, 2U}) {
+      const auto row = perception.Process(HeadFrame(env, 1000 + env, step), kSimulatorWriter);
+      ASSERT_TRUE(row.has_value()) << "env " << env << " step " << step;
+      EXPECT_TRUE(row->has_features());
+    }
+  }
+  EXPECT_EQ(Counter(perception, "extractors_made"), static_cast<double>(finished + 2));
+
+  // A finished attempt's last frame again, or a frame after it, is refused as out of order
+  // (while its entry is still kept).
+  const double out_of_order = Counter(perception, "out_of_order_frames");
+  EXPECT_FALSE(perception.Process(HeadFrame(0, finished - 1, 1, true), kSimulatorWriter));
+  EXPECT_FALSE(perception.Process(HeadFrame(0, finished - 1, 2), kSimulatorWriter));
+  EXPECT_EQ(Counter(perception, "out_of_order_frames"), out_of_order + 2);
+}
+
+}  // namespace
+}  // namespace pursuit::services
