@@ -1,5 +1,6 @@
 #include "pursuit/services/perception_service.hpp"
 
+#include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/eviction.hpp"
 #include "pursuit/core/logging.hpp"
@@ -107,11 +108,15 @@ void PerceptionService::Evict() {
   // Finished attempts go first: they only remember their last step, to refuse a late repeat.
   // Without that, once kMaxExtractors attempts had run, the live attempts were the newcomers
   // below and evicted one another at every step, each frame with a fresh extractor (a mobile/servo
-  // run with eval.every=4 lost its tracking from episode 44 on, 2026-12-22).
+  // run with eval.every=4 lost its tracking from episode 44 on, 2026-12-22). Attempts that ended
+  // without a terminal frame (stopped) go with them once idle for attempt_idle_s.
   // Then newcomers: a real episode's attempt takes a frame every control step; a sender that
   // floods new attempts leaves one frame in each. Then the least recently used.
-  core::EvictFirst(envs_, [](const auto& a, const auto& b) {
-    if (a.second.finished != b.second.finished) return a.second.finished;
+  const double idle_before = core::MonotonicSeconds() - options_.attempt_idle_s;
+  core::EvictFirst(envs_, [idle_before](const auto& a, const auto& b) {
+    const bool a_over = a.second.finished || a.second.last_frame_s < idle_before;
+    const bool b_over = b.second.finished || b.second.last_frame_s < idle_before;
+    if (a_over != b_over) return a_over;
     const bool a_newcomer = a.second.frames <= 1;
     const bool b_newcomer = b.second.frames <= 1;
     if (a_newcomer != b_newcomer) return a_newcomer;
@@ -132,12 +137,12 @@ PerceptionService::EnvState* PerceptionService::InStepOrder(const msg::SensorRow
     it = envs_.emplace(key, std::move(state)).first;
   }
   EnvState& env = it->second;
-  if (env.finished) {  // a row after its attempt's terminal one: a repeat, or nobody's
-    ++out_of_order_;
-    return nullptr;
-  }
   if (!env.rows.FromItsWriter(writer)) {  // its frames come from its simulator's writer only
     ++foreign_;
+    return nullptr;
+  }
+  if (env.finished) {  // a row after its attempt's terminal one: a repeat
+    ++out_of_order_;
     return nullptr;
   }
   if (!env.rows.IsNext(row.step())) {
@@ -146,8 +151,21 @@ PerceptionService::EnvState* PerceptionService::InStepOrder(const msg::SensorRow
   }
   env.rows.Take(row.step(), writer);
   env.last_used = ++tick_;
+  env.last_frame_s = core::MonotonicSeconds();
   ++env.frames;
   return &env;
+}
+
+void PerceptionService::FinishWithoutFrame(const msg::SensorRow& row,
+                                           transport::WriterId writer) {
+  const auto it = envs_.find({row.owner(), row.env_id(), row.episode_id(), row.attempt()});
+  if (it == envs_.end()) return;
+  EnvState& env = it->second;
+  // Only the attempt's own simulator, at its next step: nobody else can end a live attempt.
+  if (env.finished || !env.rows.FromItsWriter(writer) || !env.rows.IsNext(row.step())) return;
+  env.rows.Take(row.step(), writer);
+  env.finished = true;
+  env.extractor.reset();
 }
 
 std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorRow& row,
@@ -161,7 +179,10 @@ std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorR
   out.owner(row.owner());
   out.terminal(row.terminal());
   out.result(row.result());
-  if (!row.has_frame()) return out;  // an episode that ended in an error: passed on as it is
+  if (!row.has_frame()) {  // an episode that ended in an error: passed on as it is
+    if (row.terminal()) FinishWithoutFrame(row, writer);
+    return out;
+  }
   EnvState* env = InStepOrder(row, writer);
   if (env == nullptr) return std::nullopt;
   std::string error;

@@ -3,8 +3,10 @@
 // the ones evicted, each frame with a fresh extractor, and tracking was lost at every step.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdint>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "pursuit/msg/controlPubSubTypes.h"
@@ -68,6 +70,54 @@ TEST(PerceptionExtractors, LiveAttemptsKeepTheirExtractorsAfterMoreAttemptsThanT
   const double out_of_order = Counter(perception, "out_of_order_frames");
   EXPECT_FALSE(perception.Process(HeadFrame(0, finished - 1, 1, true), kSimulatorWriter));
   EXPECT_FALSE(perception.Process(HeadFrame(0, finished - 1, 2), kSimulatorWriter));
+  EXPECT_EQ(Counter(perception, "out_of_order_frames"), out_of_order + 2);
+}
+
+// Two attempts started together, their frames interleaved; true when both kept their extractor.
+bool TwoLiveAttemptsKeepTheirExtractors(PerceptionService& perception, uint64_t first_episode) {
+  const double made = Counter(perception, "extractors_made");
+  for (uint32_t step = 0; step < 10; ++step) {
+    for (uint32_t env : {1U, 2U}) {
+      if (!perception.Process(HeadFrame(env, first_episode + env, step), kSimulatorWriter)) {
+        return false;
+      }
+    }
+  }
+  return Counter(perception, "extractors_made") == made + 2;
+}
+
+TEST(PerceptionExtractors, AttemptsStoppedWithoutATerminalFrameMakeRoomOnceIdle) {
+  transport::Participant participant({170, "perception-extractors-test"});
+  PerceptionOptions options;
+  options.attempt_idle_s = 0.2;
+  PerceptionService perception(participant, options);
+  // A table full of attempts that took two frames each and were stopped by their runner.
+  for (uint64_t e = 0; e < kMaxExtractors; ++e) {
+    ASSERT_TRUE(perception.Process(HeadFrame(0, e, 0), kSimulatorWriter).has_value());
+    ASSERT_TRUE(perception.Process(HeadFrame(0, e, 1), kSimulatorWriter).has_value());
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_TRUE(TwoLiveAttemptsKeepTheirExtractors(perception, 1000));
+}
+
+TEST(PerceptionExtractors, AFramelessTerminalRowFinishesItsAttemptOnlyFromItsSimulator) {
+  transport::Participant participant({170, "perception-extractors-test"});
+  PerceptionService perception(participant, PerceptionOptions{});
+  ASSERT_TRUE(perception.Process(HeadFrame(0, 1, 0), kSimulatorWriter).has_value());
+  ASSERT_TRUE(perception.Process(HeadFrame(0, 1, 1), kSimulatorWriter).has_value());
+  // The simulator rejected step 1's action and ended the episode with a row without a frame.
+  msg::SensorRow failed = HeadFrame(0, 1, 2, true);
+  failed.has_frame(false);
+  failed.data({});
+  // Another writer's says nothing: the attempt goes on.
+  ASSERT_TRUE(perception.Process(failed, kSimulatorWriter + 1).has_value());
+  ASSERT_TRUE(perception.Process(HeadFrame(0, 1, 2), kSimulatorWriter).has_value());
+  failed.step(3);
+  ASSERT_TRUE(perception.Process(failed, kSimulatorWriter).has_value());  // passed on as it is
+  // The attempt is over: a frame for the step it ended on, or any later one, is refused.
+  const double out_of_order = Counter(perception, "out_of_order_frames");
+  EXPECT_FALSE(perception.Process(HeadFrame(0, 1, 3), kSimulatorWriter).has_value());
+  EXPECT_FALSE(perception.Process(HeadFrame(0, 1, 4), kSimulatorWriter).has_value());
   EXPECT_EQ(Counter(perception, "out_of_order_frames"), out_of_order + 2);
 }
 

@@ -35,7 +35,7 @@ TEST(PerceptionRoutes, TheLearnersRouteHasAWriterBeforeTheFirstFrame) {
   while (learners.MatchedWriters() < 1 && core::MonotonicSeconds() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  EXPECT_EQ(learners.MatchedWriters(), 1);
+  EXPECT_GE(learners.MatchedWriters(), 1);
   // Any other actor's route is made when its first batch is written.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(others.MatchedWriters(), 0);

@@ -58,8 +58,9 @@ class RoutedWriters {
   RoutedWriters(const RoutedWriters&) = delete;
   RoutedWriters& operator=(const RoutedWriters&) = delete;
 
-  // Makes the route's writer now (on this object's thread) if it has none. False for a new route
-  // beyond max_routes.
+  // Has the route's writer made ahead of its first sample, if it has none: queued for this
+  // object's thread, like a first Write, so it exists soon after. False for a new route beyond
+  // max_routes.
   bool Open(const std::string& route) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (routes_.count(route) != 0) return true;

@@ -36,6 +36,10 @@ struct PerceptionOptions {
   // others' frames are never sent to it (DDS partitions: it does not match their writers).
   std::string simulators;
   robots::PerceptionOptions features;
+  // An attempt that has taken no frame for this long is over (stopped by its runner, or its
+  // simulator gone: a runner re-runs an attempt silent for its lease, 15 s by default), and its
+  // extractor is among the first to make room.
+  double attempt_idle_s = 30.0;
 };
 
 // The status of a row whose frame perception refused.
@@ -67,6 +71,7 @@ class PerceptionService final : public Service {
     std::unique_ptr<robots::FeatureExtractor> extractor;
     StepOrder rows;  // its simulator's writer, which sent its first row, and the next step
     uint64_t last_used = 0;  // tick of its last row, for eviction
+    double last_frame_s = 0.0;  // monotonic time of its last row
     uint64_t frames = 0;     // rows taken in step order
     bool finished = false;   // its terminal row was taken: no extractor, refuses later rows
   };
@@ -75,6 +80,9 @@ class PerceptionService final : public Service {
   EnvState* InStepOrder(const msg::SensorRow& row, transport::WriterId writer);
   // Makes room for one more attempt's state (see kMaxExtractors).
   void Evict();
+  // A frameless terminal row (the simulator ended the attempt in an error) that is its attempt's
+  // next step from its writer finishes the attempt as a terminal frame does.
+  void FinishWithoutFrame(const msg::SensorRow& row, transport::WriterId writer);
   // Extracts the row's features into `out`; false (and `error`) when the frame is refused.
   bool Extract(const msg::SensorRow& row, EnvState& env, msg::ObservationRow& out,
                std::string& error);
