@@ -30,7 +30,8 @@ PerceptionService::PerceptionService(transport::Participant& participant,
                 OnBatches(std::move(b), w);
               },
               SimulatorPartitions(options_.simulators)),
-      status_(participant, ServiceIdentity{id_, "perception", 0}, [this] { return CountersNow(); }) {
+      status_(participant, ServiceIdentity{id_, "perception", 0},
+              [this] { return CountersNow(); }) {
   // The learner's route is read by the learner and by the coordinator, which only watches: made
   // now, its writer has matched both before the first episode (see RoutedWriters).
   observations_.Open(topics::kLearnerActor);
@@ -164,8 +165,7 @@ void PerceptionService::FinishWithoutFrame(const msg::SensorRow& row,
   // Only the attempt's own simulator, at its next step: nobody else can end a live attempt.
   if (env.finished || !env.rows.FromItsWriter(writer) || !env.rows.IsNext(row.step())) return;
   env.rows.Take(row.step(), writer);
-  env.finished = true;
-  env.extractor.reset();
+  env.Finish();
 }
 
 std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorRow& row,
@@ -191,10 +191,7 @@ std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorR
   } catch (const std::exception& e) {
     Refuse(row, e.what(), out);
   }
-  if (out.terminal()) {  // the attempt is over: its extractor goes, its step order stays
-    env->finished = true;
-    env->extractor.reset();
-  }
+  if (out.terminal()) env->Finish();
   return out;
 }
 

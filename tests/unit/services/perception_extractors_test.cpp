@@ -45,6 +45,20 @@ double Counter(const PerceptionService& p, const std::string& name) {
   return -1.0;
 }
 
+// Two attempts started together, their frames interleaved as two slots of a simulator send
+// them; true when every frame got features and both attempts kept their one extractor.
+bool TwoLiveAttemptsKeepTheirExtractors(PerceptionService& perception, uint64_t first_episode) {
+  const double made = Counter(perception, "extractors_made");
+  for (uint32_t step = 0; step < 10; ++step) {
+    for (uint32_t env : {1U, 2U}) {
+      const auto row =
+          perception.Process(HeadFrame(env, first_episode + env, step), kSimulatorWriter);
+      if (!row || !row->has_features()) return false;
+    }
+  }
+  return Counter(perception, "extractors_made") == made + 2;
+}
+
 TEST(PerceptionExtractors, LiveAttemptsKeepTheirExtractorsAfterMoreAttemptsThanTheTableHolds) {
   transport::Participant participant({170, "perception-extractors-test"});
   PerceptionService perception(participant, PerceptionOptions{});
@@ -54,16 +68,7 @@ TEST(PerceptionExtractors, LiveAttemptsKeepTheirExtractorsAfterMoreAttemptsThanT
     ASSERT_TRUE(perception.Process(HeadFrame(0, e, 1, true), kSimulatorWriter).has_value());
   }
   EXPECT_EQ(Counter(perception, "extractors_made"), static_cast<double>(finished));
-
-  // Two live attempts, their frames interleaved as two slots of a simulator send them.
-  for (uint32_t step = 0; step < 10; ++step) {
-    for (uint32_t env : {1U, 2U}) {
-      const auto row = perception.Process(HeadFrame(env, 1000 + env, step), kSimulatorWriter);
-      ASSERT_TRUE(row.has_value()) << "env " << env << " step " << step;
-      EXPECT_TRUE(row->has_features());
-    }
-  }
-  EXPECT_EQ(Counter(perception, "extractors_made"), static_cast<double>(finished + 2));
+  EXPECT_TRUE(TwoLiveAttemptsKeepTheirExtractors(perception, 1000));
 
   // A finished attempt's last frame again, or a frame after it, is refused as out of order
   // (while its entry is still kept).
@@ -71,19 +76,6 @@ TEST(PerceptionExtractors, LiveAttemptsKeepTheirExtractorsAfterMoreAttemptsThanT
   EXPECT_FALSE(perception.Process(HeadFrame(0, finished - 1, 1, true), kSimulatorWriter));
   EXPECT_FALSE(perception.Process(HeadFrame(0, finished - 1, 2), kSimulatorWriter));
   EXPECT_EQ(Counter(perception, "out_of_order_frames"), out_of_order + 2);
-}
-
-// Two attempts started together, their frames interleaved; true when both kept their extractor.
-bool TwoLiveAttemptsKeepTheirExtractors(PerceptionService& perception, uint64_t first_episode) {
-  const double made = Counter(perception, "extractors_made");
-  for (uint32_t step = 0; step < 10; ++step) {
-    for (uint32_t env : {1U, 2U}) {
-      if (!perception.Process(HeadFrame(env, first_episode + env, step), kSimulatorWriter)) {
-        return false;
-      }
-    }
-  }
-  return Counter(perception, "extractors_made") == made + 2;
 }
 
 TEST(PerceptionExtractors, AttemptsStoppedWithoutATerminalFrameMakeRoomOnceIdle) {

@@ -74,6 +74,11 @@ class PerceptionService final : public Service {
     double last_frame_s = 0.0;  // monotonic time of its last row
     uint64_t frames = 0;     // rows taken in step order
     bool finished = false;   // its terminal row was taken: no extractor, refuses later rows
+    // The attempt is over: its extractor goes, its step order stays to refuse late repeats.
+    void Finish() {
+      finished = true;
+      extractor.reset();
+    }
   };
   // The row's attempt's state (made for a new attempt) when the row is the attempt's next step;
   // nullptr, counted, for a row out of step order.
