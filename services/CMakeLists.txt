@@ -27,6 +27,7 @@ add_library(pursuit_services_common STATIC
   common/src/convert.cpp
   common/src/episode_runner.cpp
   common/src/experiment.cpp
+  common/src/handshake_recovery.cpp
   common/src/main_support.cpp
   common/src/service_supervisor.cpp
   common/src/status_board.cpp)

@@ -22,6 +22,7 @@ configure_file("${generated_dir}/builtin_dds_profiles.hpp.new"
 
 add_library(pursuit_transport
   src/dds_profile.cpp
+  src/handshake_watch.cpp
   src/participant.cpp
   src/qos.cpp
   src/shm_cleanup.cpp)

@@ -90,7 +90,7 @@ TEST(Security, ASecureRunCompletesWithEveryTransitionCountedOnce) {
   const std::optional<int> rc = train.Wait(200.0);
   ASSERT_TRUE(rc.has_value()) << "the secure run did not end in 200 s\n"
                               << ReadText(train_log) << ServiceLogs(out + "/logs");
-  ASSERT_EQ(*rc, 0) << ReadText(train_log);
+  ASSERT_EQ(*rc, 0) << ReadText(train_log) << ServiceLogs(out + "/logs");
   const auto report = ReadJson(out + "/report.json");
   const auto& t = report["transitions"];
   EXPECT_EQ(report["episodes"], 8);

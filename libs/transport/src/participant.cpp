@@ -3,13 +3,18 @@
 #include <unistd.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/attributes/PropertyPolicy.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
+#include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
+#include "pursuit/core/logging.hpp"
 #include "pursuit/transport/dds_profile.hpp"
 #include "pursuit/transport/qos.hpp"
 #include "pursuit/transport/shm_cleanup.hpp"
@@ -59,7 +64,65 @@ dds::DomainParticipantQos QosFromProfile(const DdsProfile& profile) {
   }
   return qos;
 }
+template <typename Guid>
+std::string PrefixOf(const Guid& guid) {
+  std::ostringstream out;
+  out << guid.guidPrefix;
+  return out.str();
+}
+
+// Whether the participant QoS turns DDS Security's authentication on.
+bool Authenticates(const dds::DomainParticipantQos& qos) {
+  return eprosima::fastrtps::rtps::PropertyPolicyHelper::find_property(
+             qos.properties(), "dds.sec.auth.plugin") != nullptr;
+}
 }  // namespace
+
+// Feeds the participant's HandshakeLedger from Fast DDS's discovery and authentication events,
+// and logs them (debug level: `--log-level debug` shows which peers a process met and
+// authenticated).
+class Participant::DiscoveryListener final : public dds::DomainParticipantListener {
+ public:
+  DiscoveryListener(HandshakeLedger& ledger, std::string me) : ledger_(ledger), me_(std::move(me)) {}
+
+  void on_participant_discovery(dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    const std::string guid = PrefixOf(info.info.m_guid);
+    const std::string name = info.info.m_participantName.c_str();
+    switch (info.status) {
+      case Status::DISCOVERED_PARTICIPANT: {
+        const bool credentialed = !info.info.identity_token_.class_id().empty();
+        core::Logger("dds")->debug("{} discovered {} ({}{})", me_, name, guid,
+                                   credentialed ? ", with credentials" : "");
+        ledger_.Discovered(guid, name, credentialed, core::MonotonicSeconds());
+        break;
+      }
+      case Status::REMOVED_PARTICIPANT:
+      case Status::DROPPED_PARTICIPANT:
+        core::Logger("dds")->debug("{} lost {} ({})", me_, name, guid);
+        ledger_.Removed(guid);
+        break;
+      default:
+        break;
+    }
+  }
+
+  void onParticipantAuthentication(
+      dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
+    const std::string guid = PrefixOf(info.guid);
+    core::Logger("dds")->debug("{} {} {}", me_,
+                               info.status == Status::AUTHORIZED_PARTICIPANT ? "authenticated"
+                                                                             : "refused",
+                               guid);
+    ledger_.Decided(guid);
+  }
+
+ private:
+  HandshakeLedger& ledger_;
+  const std::string me_;
+};
 
 Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
   DisableIntraprocessDelivery();
@@ -82,8 +145,12 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = DdsDuration(options.lease_s);
   discovery.leaseDuration_announcementperiod = DdsDuration(options.announcement_s);
-  participant_ =
-      dds::DomainParticipantFactory::get_instance()->create_participant(options.domain_id, qos);
+  // Only handshakes are watched, and only the discovery events reach the listener.
+  if (Authenticates(qos)) {
+    listener_ = std::make_unique<DiscoveryListener>(handshakes_, options.name);
+  }
+  participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
+      options.domain_id, qos, listener_.get(), dds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create DDS participant on domain " +
                              std::to_string(options.domain_id));
@@ -100,6 +167,13 @@ Participant::~Participant() {
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
+}
+
+std::string Participant::Guid() const { return PrefixOf(participant_->guid()); }
+
+std::vector<StalledHandshake> Participant::StalledHandshakes(double older_than_s) const {
+  if (!listener_) return {};
+  return handshakes_.Stalled(core::MonotonicSeconds(), older_than_s);
 }
 
 dds::Topic* Participant::CreateTopic(const std::string& name, const std::string& type) {

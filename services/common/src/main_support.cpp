@@ -6,13 +6,16 @@
 #include <unistd.h>
 #include <signal.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <thread>
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
+#include "pursuit/services/handshake_recovery.hpp"
 #include "pursuit/transport/dds_profile.hpp"
 #include "pursuit/transport/shm_cleanup.hpp"
 
@@ -110,6 +113,44 @@ void EndWithParent() {
 }
 }  // namespace
 
+namespace {
+// Watches `participant`'s handshakes while `service` runs: on a stall this side should mend
+// (handshake_recovery.hpp), for a peer not met before, it stops the service and says so.
+class HandshakeWatchdog {
+ public:
+  HandshakeWatchdog(const std::string& program, const transport::Participant& participant,
+                    Service& service, std::set<std::string>& mended_peers)
+      : thread_([this, &program, &participant, &service, &mended_peers] {
+          const std::string me = participant.Guid();
+          while (!service.StopRequested()) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(500));
+            for (const auto& stall : participant.StalledHandshakes(kHandshakeStallS)) {
+              // Once per peer: a peer that stalls a second participant too is not this bug (it
+              // may be frozen), and re-creating ours again would not help.
+              if (mended_peers.count(stall.guid) != 0 || !RecreatesForStall(program, me, stall) ||
+                  !service.Restartable()) {
+                continue;
+              }
+              core::Logger("dds")->warn(
+                  "no DDS Security handshake with {} ({}) after {:.0f} s (a Fast DDS 2.9 stall); "
+                  "this service starts again on a new participant",
+                  stall.name, stall.guid, stall.waited_s);
+              mended_peers.insert(stall.guid);
+              recreate_ = true;
+              service.Stop();
+              return;
+            }
+          }
+        }) {}
+  ~HandshakeWatchdog() { thread_.join(); }
+  bool Recreate() const { return recreate_; }
+
+ private:
+  std::atomic<bool> recreate_{false};
+  std::thread thread_;
+};
+}  // namespace
+
 int RunServiceMain(const std::string& program, const CommonFlags& flags,
                    const std::function<std::unique_ptr<Service>(transport::Participant&)>& make) {
   return GuardedMain(program, [&] {
@@ -126,13 +167,22 @@ int RunServiceMain(const std::string& program, const CommonFlags& flags,
     participant_options.domain_id = flags.domain;
     participant_options.name = program;
     participant_options.dds_profile = flags.dds_profile;
-    transport::Participant participant(participant_options);
-    std::unique_ptr<Service> service = make(participant);
-    running = service.get();
-    if (stop_early) service->Stop();
-    service->Run();
-    running = nullptr;
-    return 0;
+    std::set<std::string> mended_peers;  // GUIDs of the peers a stall was mended for
+    for (;;) {
+      transport::Participant participant(participant_options);
+      std::unique_ptr<Service> service = make(participant);
+      bool recreate = false;
+      {
+        running = service.get();
+        if (stop_early) service->Stop();
+        HandshakeWatchdog watchdog(program, participant, *service, mended_peers);
+        service->Run();
+        service->Stop();  // ends the watchdog when Run() returned on its own
+        running = nullptr;
+        recreate = watchdog.Recreate();
+      }
+      if (!recreate || stop_early) return 0;
+    }
   });
 }
 

@@ -77,7 +77,17 @@ EvaluatorService::~EvaluatorService() {
   replier_.reset();
 }
 
+namespace {
+// Counts a request as being answered for as long as it lives.
+struct Answering {
+  explicit Answering(std::atomic<int>& count) : count_(count) { ++count_; }
+  ~Answering() { --count_; }
+  std::atomic<int>& count_;
+};
+}  // namespace
+
 msg::EvalReport EvaluatorService::HandleProbe(const msg::ProbeRequest& request) {
+  const Answering answering(answering_);
   msg::EvalReport report;
   try {
     // The probe's name first: the likelier mistake. Its robot says which scenario it runs on.
@@ -172,6 +182,7 @@ msg::EvalReport EvaluatorService::Answer(nlohmann::json summary, const msg::Eval
 }
 
 msg::EvalReport EvaluatorService::Handle(const msg::EvalRequest& request) {
+  const Answering answering(answering_);
   auto log = core::Logger("evaluator");
   ++requests_;
   msg::EvalReport report;

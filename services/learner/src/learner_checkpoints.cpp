@@ -63,6 +63,7 @@ void Fill(msg::CheckpointReply& reply, const learn::LearnerState& state, double 
 }  // namespace
 
 msg::CheckpointReply LearnerService::OnCheckpointRequest(const msg::CheckpointRequest& request) {
+  ++checkpoint_requests_;
   try {
     return request.restore() ? RestoreCheckpoint(request) : WriteCheckpoint(request);
   } catch (const std::exception& e) {

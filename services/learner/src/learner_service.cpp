@@ -402,6 +402,11 @@ void LearnerService::OnObservations(std::vector<msg::ObservationBatch>&& batches
   }
 }
 
+bool LearnerService::Restartable() const {
+  return actions_ == 0 && batches_ == 0 && transitions_ == 0 && experience_batches_ == 0 &&
+         checkpoint_requests_ == 0;
+}
+
 Counters LearnerService::CountersNow() const {
   Counters counters{{"actions", static_cast<double>(actions_.load())},
                     {"batches", static_cast<double>(batches_.load())},

@@ -4,7 +4,7 @@ pursuit_add_gtest(pursuit_learner_host_tests LABEL unit TIMEOUT 120
   LIBS pursuit::services)
 
 pursuit_add_gtest(pursuit_sample_checks_tests LABEL unit
-  SOURCES sample_checks_test.cpp step_order_test.cpp
+  SOURCES handshake_recovery_test.cpp sample_checks_test.cpp step_order_test.cpp
   LIBS pursuit::services)
 
 # Perception's routes and extractors, with the service in this process on private domains.

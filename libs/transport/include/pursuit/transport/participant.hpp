@@ -10,9 +10,12 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
+
+#include "pursuit/transport/handshake_watch.hpp"
 
 namespace pursuit::transport {
 
@@ -63,11 +66,19 @@ class Participant {
   eprosima::fastdds::dds::Publisher* Publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* Subscriber() { return subscriber_; }
   int DomainId() const { return domain_id_; }
+  // This participant's GUID prefix, as Fast DDS prints it.
+  std::string Guid() const;
+  // Under DDS Security, the credentialed peers whose authentication has not ended
+  // `older_than_s` after their discovery (handshake_watch.hpp); without security, none.
+  std::vector<StalledHandshake> StalledHandshakes(double older_than_s) const;
 
  private:
+  class DiscoveryListener;
   eprosima::fastdds::dds::Topic* CreateTopic(const std::string& name, const std::string& type);
 
   int domain_id_;
+  HandshakeLedger handshakes_;
+  std::unique_ptr<DiscoveryListener> listener_;  // outlives participant_ (deleted in ~Participant)
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

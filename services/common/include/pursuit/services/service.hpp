@@ -12,6 +12,10 @@ class Service {
  public:
   virtual ~Service() = default;
   virtual void Run() = 0;
+  // Whether the service can be stopped and made again, on a new participant, without losing
+  // what cannot be redone (handshake_recovery.hpp); a service with state it alone holds says no
+  // once it has some.
+  virtual bool Restartable() const { return true; }
   void Stop() { stop_requested_ = true; }
   bool StopRequested() const { return stop_requested_; }
   const std::atomic<bool>& StopFlag() const { return stop_requested_; }

@@ -36,6 +36,8 @@ class EvaluatorService final : public Service {
   EvaluatorService(transport::Participant& participant, EvaluatorOptions options);
   ~EvaluatorService() override;
   void Run() override;
+  // While it answers no request: one in flight would be lost.
+  bool Restartable() const override { return answering_ == 0; }
 
   msg::EvalReport Handle(const msg::EvalRequest& request);
   // Implicit-model probe: synthetic states straight to the policy, no simulation.
@@ -63,6 +65,7 @@ class EvaluatorService final : public Service {
   EpisodeRunner runner_;
   uint64_t next_episode_id_ = 1ULL << 62U;  // apart from training episode ids
   std::atomic<uint64_t> requests_{0};
+  std::atomic<int> answering_{0};  // requests being answered now
   std::atomic<uint64_t> episodes_{0};
   std::atomic<uint64_t> actions_{0};
   std::atomic<uint64_t> refused_observations_{0};

@@ -58,6 +58,8 @@ class LearnerService final : public Service {
   LearnerService(transport::Participant& participant, LearnerOptions options);
   ~LearnerService() override;
   void Run() override;
+  // Until it has acted, learned or handled a checkpoint: its learners' state is its own.
+  bool Restartable() const override;
 
  private:
   // A hosted learner with the rows it holds beyond its quota and the thread of its work.
@@ -128,6 +130,7 @@ class LearnerService final : public Service {
   // Guards commands_, policies_, waiting_, held rows and seen_transitions_ across DDS callbacks.
   std::mutex mutex_;
   std::atomic<uint64_t> actions_{0};
+  std::atomic<uint64_t> checkpoint_requests_{0};
   std::atomic<uint64_t> batches_{0};
   std::atomic<uint64_t> transitions_{0};
   std::atomic<uint64_t> experience_batches_{0};

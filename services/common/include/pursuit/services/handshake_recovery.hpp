@@ -1,0 +1,28 @@
+#pragma once
+// What a service does about a DDS Security handshake that never ends (transport/
+// handshake_watch.hpp): Fast DDS 2.9.1 can leave a pair of participants unauthenticated for good,
+// and re-creating either participant starts a fresh handshake, which completes. Both sides see
+// the stall; exactly one of them re-creates its participant (RunServiceMain), and only where that
+// loses nothing that cannot be redone: a simulator's or perception's attempts in flight are re-run
+// by their runners, but a learner that has learned or an evaluator answering a request keeps its
+// participant.
+
+#include <string>
+
+#include "pursuit/transport/handshake_watch.hpp"
+
+namespace pursuit::services {
+
+// A handshake still open this long after discovery is stalled: they take 0.1-2 s here, 3 s on a
+// saturated CPU, and Fast DDS repeats a lost handshake message every second.
+inline constexpr double kHandshakeStallS = 8.0;
+
+// Whether the participant named `my_name` (pursuit-<program>), whose GUID prefix is `my_guid`,
+// is the side of `stall` that re-creates its participant. Of two services, the one that holds
+// less state does (simulator and perception, then evaluator, then learner), and of two of a kind
+// the one whose GUID is greater; a command (pursuit train, eval, status, ...) never does, so a
+// service stalled with one re-creates its own.
+bool RecreatesForStall(const std::string& my_name, const std::string& my_guid,
+                       const transport::StalledHandshake& stall);
+
+}  // namespace pursuit::services
