@@ -2,7 +2,8 @@
 // completes; a participant without credentials reads none of its experience and its actions reach
 // nobody; an authenticated identity without permission for a topic cannot write it. This test
 // process itself stays on the plain profile: it plays the participant without credentials.
-// Domains 176-178.
+// A service whose handshake with a peer never ends starts again on a new participant, once per
+// peer. Domains 176-179.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -32,14 +33,15 @@ using services::ChildProcess;
 const std::string kExperiment = SourceDir() + "/deploy/experiments/head-tpm.yaml";
 
 // Made once per test process, in a directory of its own (ctest runs these tests in parallel),
-// removed when the process ends.
+// removed when the process ends. Each is a lab of its own, with its own certificate authority.
 struct CredentialsDir {
-  std::string path = FreshDir("security-credentials-" + std::to_string(::getpid()));
-  CredentialsDir() {
+  explicit CredentialsDir(const std::string& name = "security-credentials")
+      : path(FreshDir(name + "-" + std::to_string(::getpid()))) {
     const auto r = RunCommand(SourceDir() + "/deploy/security/make-credentials.sh " + path);
     EXPECT_EQ(r.exit_code, 0) << r.output;
   }
   ~CredentialsDir() { std::filesystem::remove_all(path); }
+  const std::string path;
 };
 
 const std::string& Credentials() {
@@ -180,6 +182,52 @@ TEST(Security, AnIdentityWithoutPermissionForATopicCannotWriteIt) {
   EXPECT_NE(train.exit_code, 0) << train.output;
   EXPECT_NE(train.output.find("cannot create DDS writer"), std::string::npos) << train.output;
   EXPECT_NE(train.output.find("permitted"), std::string::npos) << train.output;
+}
+
+// Fast DDS 2.9 sometimes leaves a handshake open for good (handshake_recovery.hpp); that cannot
+// be caused on purpose, but a peer from another lab leaves one open the same way. The peer's
+// identity, pursuit-learner, gives it a GUID prefix (f2.37...: DDS Security derives it from the
+// certificate's subject) greater than perception's (df.31...), so perception sends the handshake
+// request; the peer cannot verify perception's certificate and never replies. Perception starts
+// again on a new participant after 8 s, does not do so a second time for the same peer, and serves
+// on.
+TEST(Security, AServiceWhoseHandshakeNeverEndsStartsAgainOnceAndServesOn) {
+  const std::string out = FreshDir("security-stall");
+  const std::string log = out + "-perception.log";
+  std::filesystem::remove(log);
+  ChildProcess perception(Secure({Bin("pursuit-perception"), "--domain", "179", "--log-level",
+                                  "debug"}),
+                          log);
+  ASSERT_TRUE(WaitUntil([&] { return ReadText(log).find("ready") != std::string::npos; }, 60.0))
+      << ReadText(log);
+  static const CredentialsDir other_lab("security-other-lab");
+  const auto foreign = RunCommand(ShellCommand(
+      {"/usr/bin/env", "PURSUIT_DDS_PROFILE=secure", "PURSUIT_SECURITY_DIR=" + other_lab.path,
+       "PURSUIT_IDENTITY=pursuit-learner", Bin("pursuit"), "status", "--domain", "179", "--wait",
+       "14"}));
+  EXPECT_NE(foreign.output.find("0 service(s)"), std::string::npos) << foreign.output;
+  const std::string text = ReadText(log);
+  const auto count = [&](const std::string& what) {
+    size_t n = 0;
+    for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("after 8 s (a Fast DDS 2.9 stall); this service starts again on a new "
+                  "participant"),
+            1u)
+      << text;
+  EXPECT_EQ(count("ready"), 2u) << text;
+  // Its second participant is the one on the domain now, and this lab's commands hear it.
+  CommandResult status;
+  WaitUntil(
+      [&] {
+        status = RunCommand(ShellCommand(
+            Secure({Bin("pursuit"), "status", "--domain", "179", "--wait", "1.5"})));
+        return status.output.find("1 service(s)") != std::string::npos;
+      },
+      60.0);
+  EXPECT_NE(status.output.find("perception"), std::string::npos) << status.output;
+  EXPECT_NE(status.output.find("1 service(s)"), std::string::npos) << status.output;
 }
 
 }  // namespace
