@@ -12,9 +12,10 @@ set(cli_tests cli_train_test cli_bad_input_test services_test transport_test fau
   resume_test recovery_test scale_test stop_test mobile_test multihost_test security_test
   hostile_peer_test)
 foreach(t IN LISTS cli_tests)
-  # The security tests run alone: Fast DDS 2.9's secure discovery, on a CPU saturated by the
-  # tests beside them, sometimes never matches a pair of participants or endpoints
-  # (docs/decisions.md), and these tests are about security, not load.
+  # The security tests run alone: on a CPU saturated by the tests beside them, Fast DDS 2.9
+  # sometimes leaves a pair of participants unauthenticated, which the services mend by starting
+  # again on a new participant at the cost of a lease (docs/decisions.md), and these tests are
+  # about security, not load.
   set(serial)
   if(t STREQUAL "security_test")
     set(serial RUN_SERIAL)

@@ -14,6 +14,8 @@ int Rank(const std::string& participant_name) {
 
 bool RecreatesForStall(const std::string& my_name, const std::string& my_guid,
                        const transport::StalledHandshake& stall) {
+  // Two services of a kind never talk to each other: their handshake can stay open.
+  if (my_name == stall.name) return false;
   const int mine = Rank(my_name);
   const int theirs = Rank(stall.name);
   if (mine == 3) return false;

@@ -26,11 +26,18 @@ TEST(HandshakeRecovery, TheServiceHoldingLessStateGivesWay) {
             std::make_pair(true, false));
 }
 
-TEST(HandshakeRecovery, OfTwoAlikeTheGreaterGuidGivesWay) {
-  EXPECT_EQ(Sides("pursuit-simulator", "c1.e5.02", "pursuit-perception", "c1.e5.01"),
+TEST(HandshakeRecovery, OfASimulatorAndAPerceptionTheGreaterGuidGivesWay) {
+  EXPECT_EQ(Sides("pursuit-simulator", "df.02", "pursuit-perception", "df.01"),
             std::make_pair(true, false));
-  EXPECT_EQ(Sides("pursuit-simulator", "c1.e5.01", "pursuit-simulator", "c1.e5.02"),
+  EXPECT_EQ(Sides("pursuit-simulator", "c1.e5", "pursuit-perception", "df.31"),
             std::make_pair(false, true));
+}
+
+TEST(HandshakeRecovery, TwoServicesOfAKindNeverTalkAndNeitherGivesWay) {
+  for (const std::string kind :
+       {"pursuit-simulator", "pursuit-perception", "pursuit-evaluator", "pursuit-learner"}) {
+    EXPECT_EQ(Sides(kind, "c1.01", kind, "c1.02"), std::make_pair(false, false)) << kind;
+  }
 }
 
 TEST(HandshakeRecovery, ACommandNeverRecreatesAndItsServicePeerDoes) {

@@ -19,9 +19,10 @@ inline constexpr double kHandshakeStallS = 8.0;
 
 // Whether the participant named `my_name` (pursuit-<program>), whose GUID prefix is `my_guid`,
 // is the side of `stall` that re-creates its participant. Of two services, the one that holds
-// less state does (simulator and perception, then evaluator, then learner), and of two of a kind
-// the one whose GUID is greater; a command (pursuit train, eval, status, ...) never does, so a
-// service stalled with one re-creates its own.
+// less state does (simulator and perception, then evaluator, then learner), and of a simulator
+// and a perception the one whose GUID is greater; two services of one kind never talk, and
+// neither does. A command (pursuit train, eval, status, ...) never re-creates its participant, so
+// a service stalled with one re-creates its own.
 bool RecreatesForStall(const std::string& my_name, const std::string& my_guid,
                        const transport::StalledHandshake& stall);
 
