@@ -2,6 +2,7 @@
 // non-zero exit, before any service starts.
 #include <gtest/gtest.h>
 
+#include "pursuit/services/child_process.hpp"
 #include "test_support.hpp"
 
 namespace pursuit::testing {
@@ -292,6 +293,33 @@ TEST(CliBadInput, AProfileMissingItsSettingsNamesThem) {
                  Bin("pursuit") + " status --domain 144 --wait 0.1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("expected host[:port]"), std::string::npos) << r.output;
+}
+
+// Attaching to a domain whose services are missing: the error names the missing kinds and what
+// DDS itself discovered, which tells a process that hears nobody from services that are not
+// there. Domain 163.
+TEST(CliBadInput, AttachingWithoutTheServicesSaysWhatDdsDiscovered) {
+  const auto attach = [] {
+    return RunCommand(Bin("pursuit") + " train " + SourceDir() +
+                      "/deploy/experiments/head-tpm.yaml --attach --domain 163 --out " +
+                      FreshDir("attach-nobody") +
+                      " --set services.wait_for_services_s=2 --set eval.scenarios=[]");
+  };
+  auto r = attach();
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("no live simulator, perception, learner service on the domain after "
+                          "2 s; DDS here discovered no other participant on the domain"),
+            std::string::npos)
+      << r.output;
+  services::ChildProcess simulator({Bin("pursuit-simulator"), "--domain", "163"},
+                                   FreshDir("attach") + "-simulator.log");
+  WaitUntil([&] { return (r = attach()).output.find("pursuit-simulator") != std::string::npos; },
+            60.0);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("no live perception, learner service on the domain after 2 s; DDS here "
+                          "discovered 1 other participant(s): pursuit-simulator"),
+            std::string::npos)
+      << r.output;
 }
 
 }  // namespace

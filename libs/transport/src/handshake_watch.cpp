@@ -37,4 +37,17 @@ std::vector<StalledHandshake> HandshakeLedger::Stalled(double now, double older_
   return stalled;
 }
 
+std::vector<std::string> HandshakeLedger::Peers() const {
+  std::vector<std::string> peers;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [guid, r] : remotes_) {
+      if (r.name.empty()) continue;  // an authentication reported, its discovery not yet
+      peers.push_back(r.name + (r.credentialed && !r.decided ? " (handshake open)" : ""));
+    }
+  }
+  std::sort(peers.begin(), peers.end());
+  return peers;
+}
+
 }  // namespace pursuit::transport

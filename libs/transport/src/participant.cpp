@@ -83,10 +83,11 @@ bool Authenticates(const dds::DomainParticipantQos& qos) {
 // authenticated).
 class Participant::DiscoveryListener final : public dds::DomainParticipantListener {
  public:
-  DiscoveryListener(HandshakeLedger& ledger, std::string me) : ledger_(ledger), me_(std::move(me)) {}
+  DiscoveryListener(HandshakeLedger& ledger, std::string me)
+      : ledger_(ledger), me_(std::move(me)) {}
 
-  void on_participant_discovery(dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(
+      dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     const std::string guid = PrefixOf(info.info.m_guid);
     const std::string name = info.info.m_participantName.c_str();
@@ -109,7 +110,8 @@ class Participant::DiscoveryListener final : public dds::DomainParticipantListen
   }
 
   void onParticipantAuthentication(
-      dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+      dds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
     const std::string guid = PrefixOf(info.guid);
     core::Logger("dds")->debug("{} {} {}", me_,
@@ -145,10 +147,9 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = DdsDuration(options.lease_s);
   discovery.leaseDuration_announcementperiod = DdsDuration(options.announcement_s);
-  // Only handshakes are watched, and only the discovery events reach the listener.
-  if (Authenticates(qos)) {
-    listener_ = std::make_unique<DiscoveryListener>(handshakes_, options.name);
-  }
+  // Only the discovery events reach the listener.
+  authenticates_ = Authenticates(qos);
+  listener_ = std::make_unique<DiscoveryListener>(handshakes_, options.name);
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
       options.domain_id, qos, listener_.get(), dds::StatusMask::none());
   if (participant_ == nullptr) {
@@ -172,7 +173,7 @@ Participant::~Participant() {
 std::string Participant::Guid() const { return PrefixOf(participant_->guid()); }
 
 std::vector<StalledHandshake> Participant::StalledHandshakes(double older_than_s) const {
-  if (!listener_) return {};
+  if (!authenticates_) return {};
   return handshakes_.Stalled(core::MonotonicSeconds(), older_than_s);
 }
 

@@ -111,9 +111,7 @@ void EndWithParent() {
   ::prctl(PR_SET_PDEATHSIG, SIGTERM);
   if (::getppid() != static_cast<pid_t>(std::atoi(parent))) std::raise(SIGTERM);  // already gone
 }
-}  // namespace
 
-namespace {
 // Watches `participant`'s handshakes while `service` runs: on a stall this side should mend
 // (handshake_recovery.hpp), for a peer not met before, it stops the service and says so.
 class HandshakeWatchdog {
@@ -122,8 +120,10 @@ class HandshakeWatchdog {
                     Service& service, std::set<std::string>& mended_peers)
       : thread_([this, &program, &participant, &service, &mended_peers] {
           const std::string me = participant.Guid();
-          while (!service.StopRequested()) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(500));
+          // Looks twice a second, and ends within 50 ms of the service's stop.
+          for (int tick = 1; !service.StopRequested(); ++tick) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+            if (tick % 10 != 0) continue;
             for (const auto& stall : participant.StalledHandshakes(kHandshakeStallS)) {
               // Once per peer: a peer that stalls a second participant too is not this bug (it
               // may be frozen), and re-creating ours again would not help.

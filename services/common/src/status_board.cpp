@@ -76,7 +76,8 @@ void StatusPublisher::Loop() {
 }
 
 PeerDirectory::PeerDirectory(transport::Participant& participant)
-    : our_hash_(AnnouncedSchemaHash()),
+    : participant_(participant),
+      our_hash_(AnnouncedSchemaHash()),
       reader_(participant, topics::kStatus, transport::Purpose::kHeartbeat,
               [this](msg::ServiceStatus&& s) { OnStatus(std::move(s)); }) {}
 

@@ -35,8 +35,16 @@ void WaitForServices(const PeerDirectory& peers, const std::vector<std::string>&
     refused = "; " + std::to_string(peers.Refused()) +
               " peer(s) were refused for a mismatched message schema";
   }
+  // What DDS itself met tells a deaf process (it discovered nobody) from silent peers.
+  const auto met = peers.DiscoveredParticipants();
+  std::string dds = "; DDS here discovered no other participant on the domain (other DDS profile, "
+                    "firewall, or no service started?)";
+  if (!met.empty()) {
+    dds = "; DDS here discovered " + std::to_string(met.size()) +
+          " other participant(s): " + core::JoinNames(met);
+  }
   throw std::runtime_error("no live " + core::JoinNames(missing) + " service on the domain after " +
-                           std::to_string(static_cast<int>(timeout_s)) + " s" + refused);
+                           std::to_string(static_cast<int>(timeout_s)) + " s" + refused + dds);
 }
 
 ResumePoint LoadResumePoint(const std::string& run_dir) {

@@ -61,5 +61,19 @@ TEST(HandshakeLedger, ARepeatedAnnouncementKeepsTheFirstTimeAndTheLongestWaitCom
   EXPECT_EQ(stalled[1].guid, "aa.02");
 }
 
+TEST(HandshakeLedger, PeersListsWhoIsOnTheDomainAndWhoseHandshakeIsOpen) {
+  HandshakeLedger ledger;
+  EXPECT_TRUE(ledger.Peers().empty());
+  ledger.Discovered("aa.03", "pursuit-simulator", false, 0.0);  // no security: no handshakes
+  ledger.Discovered("aa.02", "pursuit-learner", true, 0.0);
+  ledger.Discovered("aa.01", "pursuit-perception", true, 0.0);
+  ledger.Decided("aa.01");
+  ledger.Decided("aa.09");  // an authentication whose discovery was not reported yet
+  EXPECT_EQ(ledger.Peers(), (std::vector<std::string>{"pursuit-learner (handshake open)",
+                                                      "pursuit-perception", "pursuit-simulator"}));
+  ledger.Removed("aa.02");
+  EXPECT_EQ(ledger.Peers(), (std::vector<std::string>{"pursuit-perception", "pursuit-simulator"}));
+}
+
 }  // namespace
 }  // namespace pursuit::transport

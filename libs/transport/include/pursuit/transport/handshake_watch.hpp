@@ -33,6 +33,9 @@ class HandshakeLedger {
   // Credentialed remote participants discovered at least `older_than_s` before `now` whose
   // authentication has not ended, longest waiting first.
   std::vector<StalledHandshake> Stalled(double now, double older_than_s) const;
+  // The remote participants discovered and not lost since, by name in order, a credentialed one
+  // whose authentication has not ended marked " (handshake open)".
+  std::vector<std::string> Peers() const;
 
  private:
   struct Remote {

@@ -71,6 +71,8 @@ class Participant {
   // Under DDS Security, the credentialed peers whose authentication has not ended
   // `older_than_s` after their discovery (handshake_watch.hpp); without security, none.
   std::vector<StalledHandshake> StalledHandshakes(double older_than_s) const;
+  // The other participants this one discovered on its domain (HandshakeLedger::Peers).
+  std::vector<std::string> DiscoveredPeers() const { return handshakes_.Peers(); }
 
  private:
   class DiscoveryListener;
@@ -79,6 +81,7 @@ class Participant {
   int domain_id_;
   HandshakeLedger handshakes_;
   std::unique_ptr<DiscoveryListener> listener_;  // outlives participant_ (deleted in ~Participant)
+  bool authenticates_ = false;                   // DDS Security's authentication is on
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -75,6 +75,10 @@ class PeerDirectory {
   std::vector<PeerInfo> All() const;
   // Peers whose schema hash differs from ours, and announcements not listed for lack of room.
   size_t Refused() const;
+  // The participants DDS discovered, heartbeat or not (transport::Participant::DiscoveredPeers).
+  std::vector<std::string> DiscoveredParticipants() const {
+    return participant_.DiscoveredPeers();
+  }
 
   // At most this many peers are listed; one silent for kForgetPeerS makes room for a new one.
   static constexpr size_t kMaxPeers = 1024;
@@ -82,6 +86,7 @@ class PeerDirectory {
 
  private:
   void OnStatus(msg::ServiceStatus&& status);
+  const transport::Participant& participant_;
   mutable std::mutex mutex_;
   std::map<std::string, PeerInfo> peers_;
   uint64_t unlisted_ = 0;
