@@ -12,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <thread>
@@ -201,10 +202,16 @@ TEST(Security, AServiceWhoseHandshakeNeverEndsStartsAgainOnceAndServesOn) {
   ASSERT_TRUE(WaitUntil([&] { return ReadText(log).find("ready") != std::string::npos; }, 60.0))
       << ReadText(log);
   static const CredentialsDir other_lab("security-other-lab");
+  // Under LeakSanitizer, Fast DDS's refusal of a certificate it cannot verify leaks OpenSSL
+  // objects (in libfastrtps, not here), and the leak report would replace the peer's output.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string asan_options =
+      std::string("ASAN_OPTIONS=") + (asan != nullptr ? std::string(asan) + ":" : "") +
+      "detect_leaks=0";
   const auto foreign = RunCommand(ShellCommand(
-      {"/usr/bin/env", "PURSUIT_DDS_PROFILE=secure", "PURSUIT_SECURITY_DIR=" + other_lab.path,
-       "PURSUIT_IDENTITY=pursuit-learner", Bin("pursuit"), "status", "--domain", "179", "--wait",
-       "14"}));
+      {"/usr/bin/env", asan_options, "PURSUIT_DDS_PROFILE=secure",
+       "PURSUIT_SECURITY_DIR=" + other_lab.path, "PURSUIT_IDENTITY=pursuit-learner",
+       Bin("pursuit"), "status", "--domain", "179", "--wait", "14"}));
   EXPECT_NE(foreign.output.find("0 service(s)"), std::string::npos) << foreign.output;
   const std::string text = ReadText(log);
   const auto count = [&](const std::string& what) {
