@@ -2,6 +2,8 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <mutex>
+
 #include "pursuit/core/errors.hpp"
 
 namespace pursuit::core {
@@ -17,6 +19,10 @@ void SetupLogging(const std::string& level) {
 }
 
 std::shared_ptr<spdlog::logger> Logger(const std::string& name) {
+  // Threads may ask for a new name at once (Fast DDS calls the discovery listener from each of
+  // its receive threads), and spdlog refuses to register a name twice.
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
   auto logger = spdlog::get(name);
   if (!logger) {
     logger = spdlog::stderr_color_mt(name);
