@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <set>
-#include <thread>
 
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/logging.hpp"
@@ -111,44 +110,6 @@ void EndWithParent() {
   ::prctl(PR_SET_PDEATHSIG, SIGTERM);
   if (::getppid() != static_cast<pid_t>(std::atoi(parent))) std::raise(SIGTERM);  // already gone
 }
-
-// Watches `participant`'s handshakes while `service` runs: on a stall this side should mend
-// (handshake_recovery.hpp), for a peer not met before, it stops the service and says so.
-class HandshakeWatchdog {
- public:
-  HandshakeWatchdog(const std::string& program, const transport::Participant& participant,
-                    Service& service, std::set<std::string>& mended_peers)
-      : thread_([this, &program, &participant, &service, &mended_peers] {
-          const std::string me = participant.Guid();
-          // Looks twice a second, and ends within 50 ms of the service's stop.
-          for (int tick = 1; !service.StopRequested(); ++tick) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
-            if (tick % 10 != 0) continue;
-            for (const auto& stall : participant.StalledHandshakes(kHandshakeStallS)) {
-              // Once per peer: a peer that stalls a second participant too is not this bug (it
-              // may be frozen), and re-creating ours again would not help.
-              if (mended_peers.count(stall.guid) != 0 || !RecreatesForStall(program, me, stall) ||
-                  !service.Restartable()) {
-                continue;
-              }
-              core::Logger("dds")->warn(
-                  "no DDS Security handshake with {} ({}) after {:.0f} s (a Fast DDS 2.9 stall); "
-                  "this service starts again on a new participant",
-                  stall.name, stall.guid, stall.waited_s);
-              mended_peers.insert(stall.guid);
-              recreate_ = true;
-              service.Stop();
-              return;
-            }
-          }
-        }) {}
-  ~HandshakeWatchdog() { thread_.join(); }
-  bool Recreate() const { return recreate_; }
-
- private:
-  std::atomic<bool> recreate_{false};
-  std::thread thread_;
-};
 }  // namespace
 
 int RunServiceMain(const std::string& program, const CommonFlags& flags,

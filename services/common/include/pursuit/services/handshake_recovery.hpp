@@ -7,9 +7,14 @@
 // by their runners, but a learner that has learned or an evaluator answering a request keeps its
 // participant.
 
+#include <atomic>
+#include <set>
 #include <string>
+#include <thread>
 
+#include "pursuit/services/service.hpp"
 #include "pursuit/transport/handshake_watch.hpp"
+#include "pursuit/transport/participant.hpp"
 
 namespace pursuit::services {
 
@@ -25,5 +30,25 @@ inline constexpr double kHandshakeStallS = 8.0;
 // a service stalled with one re-creates its own.
 bool RecreatesForStall(const std::string& my_name, const std::string& my_guid,
                        const transport::StalledHandshake& stall);
+
+// Watches `participant`'s handshakes while `service` runs (RunServiceMain): on a stall that this
+// side should mend, with a peer not mended for before (`mended_peers`, GUIDs, kept across
+// re-creations), it logs why, stops the service and reports Recreate(). Looks twice a second and
+// ends within 50 ms of the service's stop.
+class HandshakeWatchdog {
+ public:
+  HandshakeWatchdog(const std::string& program, const transport::Participant& participant,
+                    Service& service, std::set<std::string>& mended_peers);
+  ~HandshakeWatchdog();
+  HandshakeWatchdog(const HandshakeWatchdog&) = delete;
+  HandshakeWatchdog& operator=(const HandshakeWatchdog&) = delete;
+  bool Recreate() const { return recreate_; }
+
+ private:
+  void Watch(const std::string& program, const transport::Participant& participant,
+             Service& service, std::set<std::string>& mended_peers);
+  std::atomic<bool> recreate_{false};
+  std::thread thread_;
+};
 
 }  // namespace pursuit::services
