@@ -1,7 +1,7 @@
 // Faults while training (issue: training that survives): a simulator killed with SIGKILL or
 // hung with SIGSTOP in the middle of a run, and reproducibility of episodes however many
 // simulators run them; a simulator alive whose attempts all stall; a PPO run's steps lost with
-// a killed simulator. Domains 146-149, 190 and 232.
+// a killed simulator; a perception made again. Domains 146-149, 156, 190 and 232.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -131,6 +131,47 @@ TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
   // a new episode, are dropped here (the simulator itself ignores actions of envs it no longer
   // runs); the exact counts above show that none was taken.
   std::printf("late samples of old attempts dropped: %d\n", t["late_samples_dropped"].get<int>());
+  EXPECT_EQ(t["version_regressions"], 0);
+}
+
+// A perception that stops and is made again (as a service whose DDS Security handshake stalled
+// is, services/handshake_recovery.hpp) costs its episodes in flight no lease: the runner re-runs
+// at once the attempts whose rows came from the perception's writer, which left the domain, and
+// the simulators send the rows they await again to the perception that matched since (the first
+// rows of those new attempts were written while no perception was there). Without either, every
+// env waited out its 15 s lease.
+TEST(Faults, APerceptionMadeAgainCostsItsEpisodesNoLease) {
+  const std::string out = FreshDir("fault-perception");
+  std::filesystem::remove(out + "-train.log");
+  Services services("156", out + "-logs", 2);
+  ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "156", "--out",
+                      out, "--set", "train.episodes=16", "--set", "eval.scenarios=[]", "--set",
+                      "scenarios.head/swing.episode_s=60"},
+                     out + "-train.log");
+  ASSERT_NE(SteppedSimulator("156"), 0) << "no simulator started an episode";
+  const auto stopped_at = std::chrono::system_clock::now();
+  ChildProcess& perception = services.processes[2];  // after the 2 simulators
+  perception.Signal(SIGTERM);
+  const auto perception_rc = perception.Wait(10.0);
+  ASSERT_TRUE(perception_rc.has_value()) << "perception did not stop on SIGTERM";
+  ChildProcess again({Bin("pursuit-perception"), "--domain", "156"}, out + "-perception2.log");
+  const auto rc = train.Wait(180.0);
+  ASSERT_TRUE(rc.has_value());
+  ASSERT_EQ(*rc, 0);
+  const double rerun = DetectedAfter(out + "-train.log", stopped_at, " left the domain; ");
+  std::printf("attempts of the stopped perception re-run after %.2f s\n", rerun);
+  EXPECT_GE(rerun, 0.0) << "the runner never re-ran the stopped perception's attempts";
+  EXPECT_LT(rerun, 5.0);
+  EXPECT_LT(DetectedAfter(out + "-train.log", stopped_at, " no sample for "), 0.0)
+      << "an episode waited out its lease";
+  const auto report = ReadJson(out + "/report.json");
+  const auto& t = report["transitions"];
+  EXPECT_EQ(report["episodes"], 16);
+  EXPECT_EQ(report["env_steps"], 16 * 900);
+  EXPECT_EQ(t["published"], 16 * 900);
+  EXPECT_EQ(t["received_by_learners"], 16 * 900);
+  EXPECT_EQ(t["duplicates_at_learners"], 0);
+  EXPECT_GE(t["retried_attempts"], 1);
   EXPECT_EQ(t["version_regressions"], 0);
 }
 

@@ -72,10 +72,12 @@ CommandResult StatusUntil(const std::string& domain, const std::string& flags, A
 }
 
 // Seconds since `start` when the train log first says `simulator` is gone (-1: never).
-inline double DetectedAfter(const std::string& train_log, std::chrono::system_clock::time_point start) {
+// Seconds from `start` to the first line of `train_log` that holds `marker` (-1: none).
+inline double DetectedAfter(const std::string& train_log, std::chrono::system_clock::time_point start,
+                            const std::string& marker = " is gone; ") {
   std::ifstream in(train_log);
   for (std::string line; std::getline(in, line);) {
-    if (line.find(" is gone; ") == std::string::npos) continue;
+    if (line.find(marker) == std::string::npos) continue;
     // "[hh:mm:ss.mmm] ..." in local time, like `start` (when the fault was made) below.
     int h = 0, m = 0, sec = 0, ms = 0;
     if (std::sscanf(line.c_str(), "[%d:%d:%d.%d]", &h, &m, &sec, &ms) != 4) continue;

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <memory>
 #include <thread>
+#include <vector>
 
 #include "pursuit/msg/evalPubSubTypes.h"
 #include "pursuit/msg/statusPubSubTypes.h"
@@ -47,6 +49,41 @@ TEST(Transport, LatchedSamplesReachLateJoiners) {
   Reader<msg::ServiceStatusPubSubType> reader(b, "test/latched", Purpose::kLatched,
                                               [&](msg::ServiceStatus&&) { ++got; });
   EXPECT_TRUE(WaitUntil([&] { return got.load() == 1; }, kDiscoveryS));
+}
+
+// What the runner and the simulators act on when a perception is made again (fault_test.cpp):
+// a reader knows which writers of its samples are still matched, and a writer counts every
+// reader that matched it, a returning one too.
+TEST(Transport, AReaderKnowsWhichWritersAreMatchedAndAWriterCountsItsMatches) {
+  Participant a({157, "a"});
+  Participant b({157, "b"});
+  std::atomic<WriterId> from{0};
+  Reader<msg::ServiceStatusPubSubType> reader(
+      b, "test/matched", Purpose::kBatch,
+      [&](std::vector<msg::ServiceStatus>&&, std::vector<WriterId>&& writers) {
+        from = writers.back();
+      });
+  auto writer = std::make_unique<Writer<msg::ServiceStatusPubSubType>>(a, "test/matched",
+                                                                       Purpose::kBatch);
+  ASSERT_TRUE(WaitUntil([&] { return writer->MatchedReaders() == 1; }, kDiscoveryS));
+  EXPECT_EQ(writer->Matches(), 1u);
+  ASSERT_TRUE(WaitUntil([&] { return reader.MatchedWriters() == 1; }, kDiscoveryS));
+  ASSERT_TRUE(writer->Write(msg::ServiceStatus{}));
+  ASSERT_TRUE(WaitUntil([&] { return from.load() != 0; }, kDiscoveryS));
+  EXPECT_TRUE(reader.Matched(from.load()));
+  EXPECT_FALSE(reader.Matched(from.load() + 1));
+  EXPECT_EQ(reader.Unmatches(), 0u);
+  {
+    Reader<msg::ServiceStatusPubSubType> second(
+        b, "test/matched", Purpose::kBatch,
+        [](std::vector<msg::ServiceStatus>&&, std::vector<WriterId>&&) {});
+    ASSERT_TRUE(WaitUntil([&] { return writer->MatchedReaders() == 2; }, kDiscoveryS));
+  }
+  ASSERT_TRUE(WaitUntil([&] { return writer->MatchedReaders() == 1; }, kDiscoveryS));
+  EXPECT_EQ(writer->Matches(), 2u);  // the second reader's match, not undone by its leaving
+  writer.reset();
+  ASSERT_TRUE(WaitUntil([&] { return !reader.Matched(from.load()); }, kDiscoveryS));
+  EXPECT_EQ(reader.Unmatches(), 1u);
 }
 
 using EvalRequester = Requester<msg::EvalRequestPubSubType, msg::EvalReportPubSubType>;

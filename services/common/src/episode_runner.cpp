@@ -217,6 +217,7 @@ void EpisodeRunner::Run(const std::vector<coord::EpisodeSpec>& episodes,
 
 void EpisodeRunner::Schedule(RunState& state, double now) {
   RefreshSimulators(state.scheduler);
+  RestartAttemptsOfLostWriters(state);
   for (const auto& key : lost_attempts_) {
     state.assembler.Abandon(key);
     state.Close(key);
@@ -345,6 +346,31 @@ void EpisodeRunner::RestartLostStarts(RunState& state) {
     ++counters_.retried;
   }
   state.lost_starts.clear();
+}
+
+void EpisodeRunner::RestartAttemptsOfLostWriters(RunState& state) {
+  const uint64_t unmatches = observations_.Unmatches();
+  if (unmatches == unmatches_seen_) return;
+  unmatches_seen_ = unmatches;
+  std::vector<coord::EpisodeKey> lost;
+  for (const auto& [key, rows] : state.rows) {
+    const transport::WriterId writer = rows.order.Writer();
+    if (writer != 0 && !observations_.Matched(writer)) lost.push_back(key);
+  }
+  for (const auto& key : lost) {
+    const auto env = state.env_of.find(key);
+    if (env == state.env_of.end()) continue;
+    const auto given_up = state.scheduler.Restart(env->second, key);
+    if (!given_up) continue;
+    core::Logger("runner")->warn(
+        "episode {} attempt {} on {}: the perception that carried its rows left the domain; "
+        "running it again",
+        key.episode_id, key.attempt, given_up->simulator_id);
+    Dispatch(*given_up, true);  // the simulator stops it and frees the slot
+    state.assembler.Abandon(key);
+    state.Close(key);
+    ++counters_.retried;
+  }
 }
 
 void EpisodeRunner::Admit(RunState& state, Sourced& sourced) {

@@ -1,5 +1,6 @@
 #include "pursuit/services/simulator_service.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -31,12 +32,14 @@ SimulatorService::SimulatorService(transport::Participant& participant, Simulato
       status_(participant, ServiceIdentity{id_, "simulator", static_cast<uint32_t>(options.slots)},
               [this] { return CountersNow(); }) {
   pending_.simulator_id(id_);
+  for (auto& b : sent_) b.simulator_id(id_);
 }
 
 Counters SimulatorService::CountersNow() const {
   return {{"steps", static_cast<double>(steps_.load())},
           {"episodes", static_cast<double>(episodes_.load())},
           {"batches", static_cast<double>(batches_.load())},
+          {"resent_rows", static_cast<double>(resent_rows_.load())},
           {"rejected_actions", static_cast<double>(rejected_actions_.load())},
           {"stale_actions", static_cast<double>(stale_actions_.load())},
           {"foreign_actions", static_cast<double>(foreign_actions_.load())},
@@ -57,6 +60,7 @@ void SimulatorService::Run() {
         core::MonotonicSeconds() - pending_since_s_ >= kResetHoldS) {
       Publish();
     }
+    ResendAwaitedRowsToNewReaders(core::MonotonicSeconds());
   }
   status_.PublishNow("stopping");
 }
@@ -305,9 +309,48 @@ void SimulatorService::Publish() {
   if (pending_.rows().empty()) return;
   WaitForAFrameReader();
   pending_.publish_ns(core::MonotonicNanos());
+  matches_at_last_write_ = sensors_.Matches();
   sensors_.Write(pending_);
   ++batches_;
+  std::swap(pending_, sent_[next_sent_++ % sent_.size()]);
   pending_.rows().clear();
+}
+
+void SimulatorService::ResendAwaitedRowsToNewReaders(double now) {
+  if (batches_ == 0) return;  // the first batch waits for a reader (WaitForAFrameReader)
+  if (resend_at_s_ == 0.0) {
+    if (sensors_.Matches() > matches_at_last_write_ && AnySlotAwaitsAction()) {
+      resend_at_s_ = now + kResendAfterMatchS;
+    }
+    return;
+  }
+  if (now < resend_at_s_) return;
+  resend_at_s_ = 0.0;
+  matches_at_last_write_ = sensors_.Matches();
+  msg::SensorBatch again;
+  again.simulator_id(id_);
+  for (const auto& s : slots_) {
+    if (!s.active || !s.awaiting_action) continue;
+    const msg::SensorRow* newest = nullptr;
+    for (size_t back = 1; back <= std::min(next_sent_, sent_.size()) && newest == nullptr;
+         ++back) {
+      for (const auto& row : sent_[(next_sent_ - back) % sent_.size()].rows()) {
+        if (row.env_id() == s.env_id && row.episode_id() == s.episode_id &&
+            row.attempt() == s.attempt && static_cast<int>(row.step()) == s.env->Reading().step) {
+          newest = &row;
+        }
+      }
+    }
+    if (newest != nullptr) again.rows().push_back(*newest);
+  }
+  if (again.rows().empty()) return;
+  core::Logger("simulator")
+      ->info("a frame reader matched after the last batch: sending its {} awaited row(s) again",
+             again.rows().size());
+  again.publish_ns(core::MonotonicNanos());
+  sensors_.Write(again);
+  ++batches_;
+  resent_rows_ += again.rows().size();
 }
 
 }  // namespace pursuit::services

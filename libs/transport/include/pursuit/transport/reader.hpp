@@ -9,6 +9,8 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,11 +24,14 @@ namespace pursuit::transport {
 // same for every sample of one writer. 0 is never a writer.
 using WriterId = uint64_t;
 
-inline WriterId WriterOf(const eprosima::fastdds::dds::SampleInfo& info) {
+inline WriterId WriterOf(const eprosima::fastdds::dds::InstanceHandle_t& publication) {
   WriterId h = 1469598103934665603ULL;  // FNV-1a over the 16 bytes of the handle
-  const auto& handle = info.publication_handle.value;
+  const auto& handle = publication.value;
   for (size_t i = 0; i < 16; ++i) h = (h ^ static_cast<uint8_t>(handle[i])) * 1099511628211ULL;
   return h == 0 ? 1 : h;
+}
+inline WriterId WriterOf(const eprosima::fastdds::dds::SampleInfo& info) {
+  return WriterOf(info.publication_handle);
 }
 
 template <typename PubSubT>
@@ -70,6 +75,15 @@ class Reader {
   Reader& operator=(const Reader&) = delete;
 
   int MatchedWriters() const { return listener_.matched.load(); }
+  // Whether `writer` (WriterOf a sample) is matched now. A writer is unmatched when it is deleted
+  // or its participant leaves the domain or falls silent for its lease (ParticipantOptions).
+  bool Matched(WriterId writer) const {
+    std::lock_guard<std::mutex> lock(listener_.writers_mutex);
+    return listener_.matched_writers.count(writer) != 0;
+  }
+  // How many times a matched writer went away, since this reader was made: a receiver that holds
+  // state per writer looks again when it changes.
+  uint64_t Unmatches() const { return listener_.unmatches.load(); }
 
  private:
   void Create(const std::string& topic, Purpose purpose,
@@ -112,6 +126,13 @@ class Reader {
     void on_subscription_matched(eprosima::fastdds::dds::DataReader* /*reader*/,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& info)
         override {
+      {
+        const WriterId writer = WriterOf(info.last_publication_handle);
+        std::lock_guard<std::mutex> lock(writers_mutex);
+        if (info.current_count_change > 0) matched_writers.insert(writer);
+        if (info.current_count_change < 0) matched_writers.erase(writer);
+      }
+      if (info.current_count_change < 0) ++unmatches;
       matched = info.current_count;
     }
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader* /*reader*/,
@@ -125,6 +146,9 @@ class Reader {
     SourcedBatchCallback sourced_callback;
     LivelinessCallback on_liveliness;
     std::atomic<int> matched{0};
+    mutable std::mutex writers_mutex;
+    std::set<WriterId> matched_writers;
+    std::atomic<uint64_t> unmatches{0};
   };
 
   Participant& participant_;

@@ -49,15 +49,20 @@ class Writer {
   }
 
   int MatchedReaders() const { return listener_.matched.load(); }
+  // How many times a reader matched, since this writer was made (a reader that comes back counts
+  // again): a sample written before the latest match may not have reached that reader.
+  uint64_t Matches() const { return listener_.matches.load(); }
 
  private:
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
     void on_publication_matched(eprosima::fastdds::dds::DataWriter* /*writer*/,
                                 const eprosima::fastdds::dds::PublicationMatchedStatus& info)
         override {
+      if (info.current_count_change > 0) matches += static_cast<uint64_t>(info.current_count_change);
       matched = info.current_count;
     }
     std::atomic<int> matched{0};
+    std::atomic<uint64_t> matches{0};
   };
 
   eprosima::fastdds::dds::Publisher* publisher_;

@@ -110,6 +110,10 @@ class EpisodeRunner {
   bool Admissible(RunState& state, const msg::ObservationRow& row, transport::WriterId writer);
   // Re-runs, as new attempts, the open attempts whose start never reached this runner.
   void RestartLostStarts(RunState& state);
+  // Re-runs at once the open attempts whose rows came from a perception writer that is no longer
+  // matched (the perception stopped, crashed, or was made again on a new participant): rows are
+  // taken from an attempt's first writer only, so each would otherwise wait out its lease.
+  void RestartAttemptsOfLostWriters(RunState& state);
   // The observation and action sizes of the spec's scenario (-1, -1 where it cannot be built).
   std::pair<int, int> SizesOf(const coord::EpisodeSpec& spec);
   void Apply(RunState& state, const msg::ObservationRow& row, double t);
@@ -133,6 +137,7 @@ class EpisodeRunner {
   std::string queued_owner_;  // owner_, for the DDS callback
   std::set<std::string> known_simulators_;
   std::vector<coord::EpisodeKey> lost_attempts_;
+  uint64_t unmatches_seen_ = 0;  // observations_.Unmatches() when last looked at
   core::BlockingQueue<Sourced> events_;
   std::atomic<bool> running_{false};
   transport::Writer<msg::EpisodeCommandPubSubType> commands_;

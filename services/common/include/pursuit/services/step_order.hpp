@@ -25,6 +25,8 @@ class StepOrder {
   bool FromItsWriter(transport::WriterId writer) const {
     return writer_ == 0 || writer == writer_;
   }
+  // The writer of the rows taken so far (0 before the first).
+  transport::WriterId Writer() const { return writer_; }
   void Take(uint32_t step, transport::WriterId writer) {
     next_ = step + 1;
     writer_ = writer;

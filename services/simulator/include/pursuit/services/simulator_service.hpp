@@ -13,6 +13,7 @@
 // Lock-step is kept on purpose: a slot reset while others wait for their actions joins the batch
 // that those actions produce (after at most kResetHoldS), so the number of samples per step does
 // not grow with the number of slots whose episodes started at different times.
+#include <array>
 #include <atomic>
 #include <map>
 #include <memory>
@@ -42,6 +43,9 @@ class SimulatorService final : public Service {
 
   // Longest a reset slot's first row waits for the other slots' step (seconds).
   static constexpr double kResetHoldS = 0.02;
+  // How long after a frame reader matched the awaited rows are sent again (a reader may take the
+  // match a little after this writer, and a row written in between is lost to it).
+  static constexpr double kResendAfterMatchS = 0.25;
 
  private:
   struct Slot {
@@ -76,6 +80,11 @@ class SimulatorService final : public Service {
   void Publish();
   // Before the first batch only: waits (up to 2 s) until a frame reader (perception) has matched.
   void WaitForAFrameReader();
+  // A perception that matched after the last batch (one started, or made again on a new
+  // participant, since) may never have had the rows whose actions the slots await: without them
+  // each of those episodes would wait out its lease. Sends those rows again, once per new match;
+  // a perception that had them drops the repeat.
+  void ResendAwaitedRowsToNewReaders(double now);
   bool AnySlotAwaitsAction() const;
   Counters CountersNow() const;
 
@@ -85,6 +94,13 @@ class SimulatorService final : public Service {
   AttemptHistory attempts_;  // what commands started, to refuse stale attempts
   std::mutex mutex_;  // slots_ and pending_ are touched by the callbacks and Run()
   msg::SensorBatch pending_;
+  // The batches published last, newest at sent_[(next_sent_ - 1) % size], swapped with pending_
+  // rather than copied: a slot's awaited row is in one of them (a reset slot's row may go in a
+  // batch of its own).
+  std::array<msg::SensorBatch, 4> sent_;
+  size_t next_sent_ = 0;
+  uint64_t matches_at_last_write_ = 0;  // sensors_.Matches() when the last batch was written
+  double resend_at_s_ = 0.0;  // when to send the awaited rows again (0: nothing to send)
   double pending_since_s_ = 0.0;  // when the oldest queued row was queued
   bool waited_for_a_frame_reader_ = false;
   LatencyRecorder latency_;
@@ -97,6 +113,7 @@ class SimulatorService final : public Service {
   std::atomic<uint64_t> refused_commands_{0};
   std::atomic<uint64_t> refused_action_batches_{0};
   std::atomic<uint64_t> batches_{0};
+  std::atomic<uint64_t> resent_rows_{0};
   transport::Writer<msg::SensorBatchPubSubType> sensors_;
   transport::Reader<msg::EpisodeCommandPubSubType> commands_;
   transport::Reader<msg::ActionBatchPubSubType> actions_;
