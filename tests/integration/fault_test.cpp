@@ -63,6 +63,18 @@ pid_t SteppedSimulator(const std::string& domain, pid_t pid = 0) {
   return stepped;
 }
 
+// A run of `episodes` head episodes of 900 steps that survived a fault with an attempt or more
+// re-run: every step counted once, from its report.json.
+void ExpectEveryStepOnceAfterARerun(const nlohmann::json& report, int episodes) {
+  const auto& t = report["transitions"];
+  EXPECT_EQ(report["episodes"], episodes);
+  EXPECT_EQ(report["env_steps"], episodes * 900);
+  EXPECT_EQ(t["published"], episodes * 900);
+  EXPECT_EQ(t["received_by_learners"], episodes * 900);
+  EXPECT_EQ(t["duplicates_at_learners"], 0);
+  EXPECT_GE(t["retried_attempts"], 1);  // the lost attempts ran again
+}
+
 TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   const std::string out = FreshDir("fault-kill");
   std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
@@ -83,14 +95,7 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   const double detected = DetectedAfter(out + "-train.log", killed_at);
   std::printf("killed simulator dropped after %.2f s\n", detected);
   EXPECT_GT(detected, 0.0) << "the run never noticed the killed simulator";
-  const auto report = ReadJson(out + "/report.json");
-  const auto& t = report["transitions"];
-  EXPECT_EQ(report["episodes"], 8);
-  EXPECT_EQ(report["env_steps"], 8 * 900);
-  EXPECT_EQ(t["published"], 8 * 900);
-  EXPECT_EQ(t["received_by_learners"], 8 * 900);
-  EXPECT_EQ(t["duplicates_at_learners"], 0);
-  EXPECT_GE(t["retried_attempts"], 1);  // the killed simulator's episodes ran again elsewhere
+  ExpectEveryStepOnceAfterARerun(ReadJson(out + "/report.json"), 8);
 }
 
 // A simulator stopped with SIGSTOP is hung, not dead: its heartbeats stop, so it is dropped and
@@ -121,12 +126,7 @@ TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
   EXPECT_GT(detected, 0.0) << "the run never noticed the stopped simulator";
   const auto report = ReadJson(out + "/report.json");
   const auto& t = report["transitions"];
-  EXPECT_EQ(report["episodes"], 16);
-  EXPECT_EQ(report["env_steps"], 16 * 900);
-  EXPECT_EQ(t["published"], 16 * 900);
-  EXPECT_EQ(t["received_by_learners"], 16 * 900);
-  EXPECT_EQ(t["duplicates_at_learners"], 0);
-  EXPECT_GE(t["retried_attempts"], 1);
+  ExpectEveryStepOnceAfterARerun(report, 16);
   // The old attempts' steps after SIGCONT, when any reach the runner before the simulator gets
   // a new episode, are dropped here (the simulator itself ignores actions of envs it no longer
   // runs); the exact counts above show that none was taken.
@@ -165,14 +165,8 @@ TEST(Faults, APerceptionMadeAgainCostsItsEpisodesNoLease) {
   EXPECT_LT(DetectedAfter(out + "-train.log", stopped_at, " no sample for "), 0.0)
       << "an episode waited out its lease";
   const auto report = ReadJson(out + "/report.json");
-  const auto& t = report["transitions"];
-  EXPECT_EQ(report["episodes"], 16);
-  EXPECT_EQ(report["env_steps"], 16 * 900);
-  EXPECT_EQ(t["published"], 16 * 900);
-  EXPECT_EQ(t["received_by_learners"], 16 * 900);
-  EXPECT_EQ(t["duplicates_at_learners"], 0);
-  EXPECT_GE(t["retried_attempts"], 1);
-  EXPECT_EQ(t["version_regressions"], 0);
+  ExpectEveryStepOnceAfterARerun(report, 16);
+  EXPECT_EQ(report["transitions"]["version_regressions"], 0);
 }
 
 // A simulator can be alive and still never deliver a sample: here no perception serves its
