@@ -160,18 +160,30 @@ TEST(HostilePeers, ARunBesideARogueGivesTheSameReturnsAndEveryServiceCountsWhatI
   ASSERT_EQ(perception.size(), 1U);
   ASSERT_EQ(learner.size(), 1U);
   ASSERT_FALSE(StatusOf("161", "evaluator").empty());
-  bool foreign_listed = false;
   for (const auto& s : simulator) {
-    if (s["schema_ok"] == false) {
-      foreign_listed = true;
-      continue;
-    }
+    if (s["schema_ok"] == false) continue;
     std::printf("simulator: %s\n", s["counters"].dump().c_str());
     EXPECT_GT(Counter(s, "stale_actions"), 0);
     EXPECT_GT(Counter(s, "failed_commands"), 0);  // no such slot, no such scenario
     EXPECT_GT(Counter(s, "refused_commands"), 0);
     EXPECT_GT(Counter(s, "refused_action_batches"), 0);
   }
+  // Asked for apart from the others: a status query has room for a bounded number of peers
+  // (PeerDirectory::kMaxPeers, its reader's instance limit) and the rogue floods new service ids,
+  // so one query can miss the foreign simulator (a CI run listed the real one only). Each query
+  // starts afresh.
+  bool foreign_listed = false;
+  StatusUntil(
+      "161", "--json",
+      [&](const std::string& status_out) {
+        const auto start = status_out.find("[\n");
+        if (start == std::string::npos) return false;
+        for (const auto& s : nlohmann::json::parse(status_out.substr(start))) {
+          if (s["kind"] == "simulator" && s["schema_ok"] == false) foreign_listed = true;
+        }
+        return foreign_listed;
+      },
+      60.0);
   EXPECT_TRUE(foreign_listed) << "the rogue's simulator of a foreign schema was not listed";
   std::printf("perception: %s\n", perception[0]["counters"].dump().c_str());
   EXPECT_GT(Counter(perception[0], "refused_frames"), 0);

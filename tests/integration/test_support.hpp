@@ -71,7 +71,6 @@ CommandResult StatusUntil(const std::string& domain, const std::string& flags, A
   }
 }
 
-// Seconds since `start` when the train log first says `simulator` is gone (-1: never).
 // Seconds from `start` to the first line of `train_log` that holds `marker` (-1: none).
 inline double DetectedAfter(const std::string& train_log, std::chrono::system_clock::time_point start,
                             const std::string& marker = " is gone; ") {
