@@ -46,7 +46,8 @@ target_link_libraries(pursuit_simulator_service
   PUBLIC pursuit::services_common pursuit::sim pursuit::msg
   PRIVATE pursuit::robots pursuit::core pursuit::warnings)
 
-add_library(pursuit_perception_service STATIC perception/src/perception_service.cpp)
+add_library(pursuit_perception_service STATIC perception/src/perception_service.cpp
+            perception/src/watch_batches.cpp)
 add_library(pursuit::perception_service ALIAS pursuit_perception_service)
 target_include_directories(pursuit_perception_service PUBLIC perception/include)
 target_link_libraries(pursuit_perception_service

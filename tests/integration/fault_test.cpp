@@ -6,6 +6,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -158,8 +159,14 @@ TEST(Faults, APerceptionMadeAgainCostsItsEpisodesNoLease) {
   const auto rc = train.Wait(180.0);
   ASSERT_TRUE(rc.has_value());
   ASSERT_EQ(*rc, 0);
-  const double rerun = DetectedAfter(out + "-train.log", stopped_at, " left the domain; ");
-  std::printf("attempts of the stopped perception re-run after %.2f s\n", rerun);
+  // Re-run when the runner heard the writer leave, or, for an attempt none of whose rows had
+  // reached the runner yet, when its first row came again from the new perception.
+  const double left = DetectedAfter(out + "-train.log", stopped_at, " left the domain; ");
+  const double start_lost = DetectedAfter(out + "-train.log", stopped_at, " the start was lost ");
+  const double rerun =
+      left < 0.0 ? start_lost : (start_lost < 0.0 ? left : std::min(left, start_lost));
+  std::printf("attempts of the stopped perception re-run after %.2f s (writer left %.2f s, start "
+              "lost %.2f s)\n", rerun, left, start_lost);
   EXPECT_GE(rerun, 0.0) << "the runner never re-ran the stopped perception's attempts";
   EXPECT_LT(rerun, 5.0);
   EXPECT_LT(DetectedAfter(out + "-train.log", stopped_at, " no sample for "), 0.0)

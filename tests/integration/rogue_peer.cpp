@@ -64,6 +64,7 @@ class Rogue {
         commands_(p, topics::kEpisodeCommand, Purpose::kControl),
         frames_(p, topics::kSensorBatch, Purpose::kBatch),
         learner_rows_(p, topics::ObservationTopic(topics::kLearnerActor), Purpose::kRouted),
+        watched_rows_(p, topics::WatchTopic(topics::kLearnerActor), Purpose::kRouted),
         experience_(p, topics::kExperience, Purpose::kExperience),
         status_(p, topics::kStatus, Purpose::kHeartbeat) {}
 
@@ -322,6 +323,7 @@ class Rogue {
       b.rows().push_back(o);
       if (r.actor() == topics::kLearnerActor) {
         Send(learner_rows_, b, "observation_batches_malformed");
+        Send(watched_rows_, b, "watched_batches_malformed");  // the coordinator's copy
       } else {
         Send(RowsTo(r.actor()), b, "observation_batches_malformed");
       }
@@ -406,6 +408,7 @@ class Rogue {
   transport::Writer<msg::EpisodeCommandPubSubType> commands_;
   transport::Writer<msg::SensorBatchPubSubType> frames_;
   transport::Writer<msg::ObservationBatchPubSubType> learner_rows_;
+  transport::Writer<msg::ObservationBatchPubSubType> watched_rows_;
   transport::Writer<msg::ExperiencePubSubType> experience_;
   transport::Writer<msg::ServiceStatusPubSubType> status_;
   std::map<std::string, std::unique_ptr<transport::Writer<msg::ActionBatchPubSubType>>> actions_;

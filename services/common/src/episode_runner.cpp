@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <set>
 #include <thread>
 #include <stdexcept>
@@ -19,13 +20,23 @@ namespace pursuit::services {
 
 using transport::Purpose;
 
+namespace {
+// The learner answers its own route, so the coordinator's runner only watches: it reads the
+// learner's rows from perception's gathered copy (watch_batches.hpp). Another actor (an
+// evaluator) acts on the rows its runner reads, from its own route, at once.
+std::string RowsTopicOf(const std::string& actor) {
+  return actor == topics::kLearnerActor ? topics::WatchTopic(actor)
+                                        : topics::ObservationTopic(actor);
+}
+}  // namespace
+
 EpisodeRunner::EpisodeRunner(transport::Participant& participant, const PeerDirectory& peers,
                              RunnerOptions options)
     : peers_(peers),
       options_(std::move(options)),
       counters_{.max_policy_version = options_.version_floor},
       commands_(participant, topics::kEpisodeCommand, Purpose::kControl),
-      observations_(participant, topics::ObservationTopic(options_.actor), Purpose::kRouted,
+      observations_(participant, RowsTopicOf(options_.actor), Purpose::kRouted,
                     [this](std::vector<msg::ObservationBatch>&& batches,
                            std::vector<transport::WriterId>&& writers) {
                       for (size_t i = 0; i < batches.size(); ++i) {
@@ -63,7 +74,8 @@ void EpisodeRunner::WaitForMatches() {
   // The learner's observations drive its episodes whether or not this runner reads them yet:
   // a reader matched after the writer's history (kBatchDepth batches) moved on never sees the
   // first steps of the run's first episodes, which are then re-run and the steps the learner
-  // acted on lost. Every perception opens that route's writer at start-up (see RoutedWriters).
+  // acted on lost. Every perception makes its writer of that route's copy for this runner
+  // (topics::WatchTopic) at start-up.
   const size_t writers =
       options_.actor == topics::kLearnerActor ? peers_.Live("perception").size() : 0;
   const auto matched = [&] {
@@ -334,42 +346,47 @@ bool EpisodeRunner::Admissible(RunState& state, const msg::ObservationRow& row,
   return true;
 }
 
+std::optional<coord::Assignment> EpisodeRunner::RerunNow(RunState& state,
+                                                          const coord::EpisodeKey& key) {
+  const auto env = state.env_of.find(key);
+  if (env == state.env_of.end()) return std::nullopt;
+  auto given_up = state.scheduler.Restart(env->second, key);
+  if (!given_up) return std::nullopt;
+  Dispatch(*given_up, true);  // the simulator stops it and frees the slot
+  state.assembler.Abandon(key);
+  state.Close(key);
+  ++counters_.retried;
+  return given_up;
+}
+
 void EpisodeRunner::RestartLostStarts(RunState& state) {
-  for (const auto& key : state.lost_starts) {
-    const auto env = state.env_of.find(key);
-    if (env == state.env_of.end()) continue;
-    const auto given_up = state.scheduler.Restart(env->second, key);
-    if (!given_up) continue;
-    Dispatch(*given_up, true);  // the simulator stops it and frees the slot
-    state.assembler.Abandon(key);
-    state.Close(key);
-    ++counters_.retried;
-  }
+  for (const auto& key : state.lost_starts) RerunNow(state, key);
   state.lost_starts.clear();
 }
 
 void EpisodeRunner::RestartAttemptsOfLostWriters(RunState& state) {
   const uint64_t unmatches = observations_.Unmatches();
-  if (unmatches == unmatches_seen_) return;
-  unmatches_seen_ = unmatches;
+  const double now = core::MonotonicSeconds();
+  if (unmatches != unmatches_seen_) {
+    unmatches_seen_ = unmatches;
+    // Rows the writer sent just before it left can still be queued here, not yet taken: an
+    // attempt they start is of that writer too, so the attempts are looked at again for a while.
+    rescan_until_s_ = now + kLostWriterRescanS;
+  } else if (now >= rescan_until_s_) {
+    return;
+  }
   std::vector<coord::EpisodeKey> lost;
   for (const auto& [key, rows] : state.rows) {
     const transport::WriterId writer = rows.order.Writer();
     if (writer != 0 && !observations_.Matched(writer)) lost.push_back(key);
   }
   for (const auto& key : lost) {
-    const auto env = state.env_of.find(key);
-    if (env == state.env_of.end()) continue;
-    const auto given_up = state.scheduler.Restart(env->second, key);
+    const auto given_up = RerunNow(state, key);
     if (!given_up) continue;
     core::Logger("runner")->warn(
         "episode {} attempt {} on {}: the perception that carried its rows left the domain; "
         "running it again",
         key.episode_id, key.attempt, given_up->simulator_id);
-    Dispatch(*given_up, true);  // the simulator stops it and frees the slot
-    state.assembler.Abandon(key);
-    state.Close(key);
-    ++counters_.retried;
   }
 }
 

@@ -1,5 +1,8 @@
 #include "pursuit/services/perception_service.hpp"
 
+#include <chrono>
+#include <thread>
+
 #include "pursuit/core/clock.hpp"
 #include "pursuit/core/errors.hpp"
 #include "pursuit/core/eviction.hpp"
@@ -25,6 +28,12 @@ PerceptionService::PerceptionService(transport::Participant& participant,
     : id_(options.service_id.empty() ? MakeServiceId("perception") : options.service_id),
       options_(std::move(options)),
       observations_(participant, topics::kObservationBatchPrefix, kMaxActorRoutes),
+      watch_writer_(participant, topics::WatchTopic(topics::kLearnerActor),
+                    transport::Purpose::kRouted),
+      watch_(topics::kLearnerActor, kWatchPeriodS, kMaxRowsPerBatch,
+             [this](const msg::ObservationBatch& b) {
+               if (!watch_writer_.Write(b)) ++unsent_watch_batches_;
+             }),
       reader_(participant, topics::kSensorBatch, transport::Purpose::kBatch,
               [this](std::vector<msg::SensorBatch>&& b, std::vector<transport::WriterId>&& w) {
                 OnBatches(std::move(b), w);
@@ -46,7 +55,8 @@ Counters PerceptionService::CountersNow() const {
           {"foreign_frames", static_cast<double>(foreign_.load())},
           {"refused_batches", static_cast<double>(refused_batches_.load())},
           {"refused_routes", static_cast<double>(refused_routes_.load())},
-          {"extractors_made", static_cast<double>(extractors_made_.load())}};
+          {"extractors_made", static_cast<double>(extractors_made_.load())},
+          {"unsent_watch_batches", static_cast<double>(unsent_watch_batches_.load())}};
 }
 
 void PerceptionService::Refuse(const msg::SensorRow& row, const std::string& error,
@@ -220,14 +230,29 @@ void PerceptionService::OnBatches(std::vector<msg::SensorBatch>&& batches,
       answer.rows().push_back(std::move(*processed));
     }
   }
+  const double now = core::MonotonicSeconds();
   for (const auto& [route, answer] : out) {
     if (!observations_.Write(route.second, answer)) ++refused_routes_;
+    if (route.second == topics::kLearnerActor) watch_.Add(answer, now);
   }
 }
 
 void PerceptionService::Run() {
   core::Logger("perception")->info("{} ready", id_);
-  WaitForStop();
+  while (!StopRequested()) {
+    // The watcher's rows also go when no frame follows them; the clock ticks at half the period
+    // while rows flow, and slowly when none came for a while (an idle perception stays idle).
+    const double now = core::MonotonicSeconds();
+    const bool flowing = now - watch_.LastAddS() < kWatchIdleAfterS;
+    std::this_thread::sleep_for(std::chrono::duration<double>(
+        flowing ? watch_.PeriodS() / 2.0 : kWatchIdleTickS));
+    watch_.FlushIfDue(core::MonotonicSeconds());
+  }
+  // The rows gathered for the coordinator go before the participant does: a runner that heard the
+  // participant leave before these rows came would re-run their attempts only once they reached
+  // it from a new perception, or when their lease ran out.
+  watch_.Flush();
+  watch_writer_.WaitForAcknowledgments(kWatchLastRowsWaitS);
   status_.PublishNow("stopping");
 }
 

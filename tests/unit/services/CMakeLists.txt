@@ -9,5 +9,5 @@ pursuit_add_gtest(pursuit_sample_checks_tests LABEL unit
 
 # Perception's routes and extractors, with the service in this process on private domains.
 pursuit_add_gtest(pursuit_perception_service_tests LABEL unit TIMEOUT 60
-  SOURCES perception_routes_test.cpp perception_extractors_test.cpp
+  SOURCES perception_routes_test.cpp perception_extractors_test.cpp watch_batches_test.cpp
   LIBS pursuit::services)

@@ -48,6 +48,13 @@ class Writer {
     return true;
   }
 
+  // Blocks until every matched reader acknowledged every sample written (true), or for at most
+  // `timeout_s` (false): a service that stops sends its last samples before its participant goes.
+  bool WaitForAcknowledgments(double timeout_s) {
+    return writer_->wait_for_acknowledgments(DdsDuration(timeout_s)) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
   int MatchedReaders() const { return listener_.matched.load(); }
   // How many times a reader matched, since this writer was made (a reader that comes back counts
   // again): a sample written before the latest match may not have reached that reader.

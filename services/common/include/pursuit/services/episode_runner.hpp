@@ -19,6 +19,7 @@
 #include <atomic>
 #include <functional>
 #include <map>
+#include <optional>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -108,6 +109,10 @@ class EpisodeRunner {
   // Keeps the rows of `batch` that this run takes (see the top of this file).
   void Admit(RunState& state, Sourced& batch);
   bool Admissible(RunState& state, const msg::ObservationRow& row, transport::WriterId writer);
+  // Gives up the open attempt `key` now and queues its episode again as a new attempt: the
+  // simulator is told to stop it, its rows so far are dropped. The given-up assignment, or none
+  // where the attempt is no longer open.
+  std::optional<coord::Assignment> RerunNow(RunState& state, const coord::EpisodeKey& key);
   // Re-runs, as new attempts, the open attempts whose start never reached this runner.
   void RestartLostStarts(RunState& state);
   // Re-runs at once the open attempts whose rows came from a perception writer that is no longer
@@ -138,6 +143,8 @@ class EpisodeRunner {
   std::set<std::string> known_simulators_;
   std::vector<coord::EpisodeKey> lost_attempts_;
   uint64_t unmatches_seen_ = 0;  // observations_.Unmatches() when last looked at
+  static constexpr double kLostWriterRescanS = 1.0;
+  double rescan_until_s_ = 0.0;  // open attempts are checked for lost writers until then
   core::BlockingQueue<Sourced> events_;
   std::atomic<bool> running_{false};
   transport::Writer<msg::EpisodeCommandPubSubType> commands_;

@@ -25,6 +25,7 @@
 #include "pursuit/services/service.hpp"
 #include "pursuit/services/status_board.hpp"
 #include "pursuit/services/step_order.hpp"
+#include "pursuit/services/watch_batches.hpp"
 #include "pursuit/transport/routed_writers.hpp"
 
 namespace pursuit::services {
@@ -44,6 +45,15 @@ struct PerceptionOptions {
 
 // The status of a row whose frame perception refused.
 inline constexpr uint32_t kPerceptionRefused = 3;
+
+// The coordinator's rows are sent at least this often while they flow (watch_batches.hpp): a
+// 2 x 2 head pipeline answers a frame batch every 0.3-0.6 ms, so a batch gathers about ten.
+inline constexpr double kWatchPeriodS = 0.004;
+// With no row for this long the clock that sends late rows ticks every kWatchIdleTickS instead.
+inline constexpr double kWatchIdleAfterS = 0.5;
+inline constexpr double kWatchIdleTickS = 0.05;
+// How long a stopping perception waits for the coordinator to acknowledge its last rows.
+inline constexpr double kWatchLastRowsWaitS = 0.5;
 
 class PerceptionService final : public Service {
  public:
@@ -109,7 +119,11 @@ class PerceptionService final : public Service {
   std::atomic<uint64_t> foreign_{0};
   std::atomic<uint64_t> refused_batches_{0};
   std::atomic<uint64_t> refused_routes_{0};
+  std::atomic<uint64_t> unsent_watch_batches_{0};
   transport::RoutedWriters<msg::ObservationBatchPubSubType> observations_;
+  // The learner's rows again, gathered, for the coordinator (watch_batches.hpp).
+  transport::Writer<msg::ObservationBatchPubSubType> watch_writer_;
+  WatchBatches watch_;
   transport::Reader<msg::SensorBatchPubSubType> reader_;
   StatusPublisher status_;
 };
