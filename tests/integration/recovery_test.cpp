@@ -9,8 +9,10 @@
 #include <stdlib.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -70,6 +72,25 @@ pid_t KillLearnerAfterFirstCheckpoint(const std::string& out) {
   const pid_t learner = LearnerPidInLog(out + "/logs/learner.log");
   if (learner > 0) ::kill(learner, SIGKILL);
   return learner;
+}
+
+// Waits up to `timeout_s` for `train`; the first time its log says an attempt got no sample for
+// its lease, prints every service's status (counters) on `domain` while the stall lasts: the run
+// stops its services when it gives up, and a stall seen twice under load in ~110 local runs of
+// the PPO recovery test (2026-12-22) left nothing else to go on.
+std::optional<int> WaitPrintingStatusOnAStall(ChildProcess& train, const std::string& log,
+                                              const std::string& domain, double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  bool printed = false;
+  while (std::chrono::steady_clock::now() < until) {
+    if (auto rc = train.Wait(1.0)) return rc;
+    if (!printed && ReadText(log).find("no sample for") != std::string::npos) {
+      printed = true;
+      const auto status = RunCommand(Bin("pursuit") + " status --json --domain " + domain);
+      std::printf("an attempt stalled; the services' status:\n%s\n", status.output.c_str());
+    }
+  }
+  return train.Wait(0.0);
 }
 
 struct AttachedServices {
@@ -192,7 +213,7 @@ TEST(Recovery, APpoRunWhoseLearnerIsKilledContinuesFromItsLastCheckpoint) {
                       "ppo.timesteps_per_batch=256", "--set", "train.checkpoint_every=2"},
                      out + "-train.log");
   ASSERT_GT(KillLearnerAfterFirstCheckpoint(out), 0) << ReadText(out + "-train.log");
-  const auto rc = train.Wait(240.0);
+  const auto rc = WaitPrintingStatusOnAStall(train, out + "-train.log", "215", 240.0);
   ASSERT_TRUE(rc.has_value()) << "the run did not finish";
   ASSERT_EQ(*rc, 0) << ReadText(out + "-train.log");
   const auto report = ReadJson(out + "/report.json");
