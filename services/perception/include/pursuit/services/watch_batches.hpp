@@ -4,8 +4,8 @@
 // The learner answers every observation batch at once; the coordinator's runner only watches
 // them (it joins rows into transitions, keeps leases and starts the next episode of an env whose
 // attempt ended). Read from the learner's own route, the watcher was a fifth process woken on
-// every frame batch of every simulator: on these 2-core VMs each wake-up costs tens of us, about
-// as much as the work of a step (docs/results/pipeline.md). Perception therefore writes the
+// every frame batch of every simulator: on these 2-core VMs a hop between processes costs 75-100
+// us, about half the work of a head step (docs/results/pipeline.md). Perception therefore writes the
 // watcher's rows to a topic of their own (topics::WatchTopic), gathered across simulators and
 // frame batches:
 //   - at once when a row ends its attempt: the runner then dispatches the env's next episode, so
