@@ -91,11 +91,13 @@ double Median(std::vector<double> v) {
 struct ServiceCpu {
   std::vector<double> at;  // CPU seconds per child at one instant
   double when = 0.0;
+  long steps = 0;  // the soak's steps by then: a share is compared per step, at any rate
 };
 
-ServiceCpu Sample(const std::vector<services::ChildProcess>& children) {
+ServiceCpu Sample(const std::vector<services::ChildProcess>& children, long steps) {
   ServiceCpu s;
   s.when = core::MonotonicSeconds();
+  s.steps = steps;
   for (const auto& c : children) s.at.push_back(bench::CpuSeconds(c.Pid()));
   return s;
 }
@@ -115,7 +117,7 @@ SoakRecord Watch(const SoakOptions& o, const std::atomic<long>& steps, double st
   SoakRecord r;
   std::unique_ptr<Burst> burst;
   long last = 0;
-  r.unloaded_from = Sample(children);
+  r.unloaded_from = Sample(children, steps.load());
   r.unloaded_to = r.unloaded_from;
   for (int second = 1; second <= static_cast<int>(o.seconds); ++second) {
     const double t = static_cast<double>(second);
@@ -129,18 +131,18 @@ SoakRecord Watch(const SoakOptions& o, const std::atomic<long>& steps, double st
     r.burst_of.push_back(burst ? bursts - 1 : -1);
     const double in_period = std::fmod(t, o.burst_every);
     if (!burst && t >= o.burst_every && in_period < 1.0 && t + o.burst_s < o.seconds) {
-      if (bursts == 0) r.unloaded_to = Sample(children);
+      if (bursts == 0) r.unloaded_to = Sample(children, now);
       burst = std::make_unique<Burst>(bursts, o, logs);
       r.burst_kinds.push_back(burst->Kind());
       std::printf("%4d s: burst %d (%s) starts\n", second, bursts + 1, burst->Kind().c_str());
     } else if (burst && in_period >= o.burst_s) {
       burst.reset();
-      r.quiet_from = Sample(children);
+      r.quiet_from = Sample(children, now);
       std::printf("%4d s: burst %d ends\n", second, bursts);
     }
     std::fflush(stdout);
   }
-  r.quiet_to = Sample(children);
+  r.quiet_to = Sample(children, steps.load());
   return r;
 }
 
@@ -171,10 +173,22 @@ void Report(const SoakOptions& o, const SoakRecord& r,
   const auto share = [](const ServiceCpu& from, const ServiceCpu& to, size_t i) {
     return 100.0 * (to.at[i] - from.at[i]) / std::max(1e-9, to.when - from.when);
   };
-  std::printf("\nservice CPU share, before the first burst -> after the last one:\n");
+  // CPU per step as well as the share: a service left busier spends more per step, while a
+  // quiet end that runs faster than the start raises every share alike.
+  const auto per_step = [](const ServiceCpu& from, const ServiceCpu& to, size_t i) {
+    return 1e6 * (to.at[i] - from.at[i]) / static_cast<double>(std::max(1L, to.steps - from.steps));
+  };
+  const auto rate = [](const ServiceCpu& from, const ServiceCpu& to) {
+    return static_cast<double>(to.steps - from.steps) / std::max(1e-9, to.when - from.when);
+  };
+  std::printf("\nservice CPU, before the first burst (%.0f steps/s) -> after the last one "
+              "(%.0f steps/s):\n",
+              rate(r.unloaded_from, r.unloaded_to), rate(r.quiet_from, r.quiet_to));
   for (size_t i = 0; i < commands.size(); ++i) {
-    std::printf("  %-12s %5.1f %% -> %5.1f %%\n", commands[i].name.c_str(),
-                share(r.unloaded_from, r.unloaded_to, i), share(r.quiet_from, r.quiet_to, i));
+    std::printf("  %-12s %5.1f %% -> %5.1f %% of a core, %5.1f -> %5.1f us per step\n",
+                commands[i].name.c_str(), share(r.unloaded_from, r.unloaded_to, i),
+                share(r.quiet_from, r.quiet_to, i), per_step(r.unloaded_from, r.unloaded_to, i),
+                per_step(r.quiet_from, r.quiet_to, i));
   }
 }
 
