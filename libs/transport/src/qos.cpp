@@ -96,6 +96,15 @@ dds::DataWriterQos WriterQos(Purpose purpose) {
 dds::DataReaderQos ReaderQos(Purpose purpose) {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
   Apply(purpose, qos);
+  if (purpose == Purpose::kExperience) {
+    // Each of a reader's history slots keeps the largest payload it ever held (Fast DDS's
+    // default memory policy), and a keep-all experience reader has up to 8,192 of them: a peer
+    // flooding 2.4 MB experience samples grew the learner by 800 MiB on a machine fast enough to
+    // send 416 of them in 15 s (CI, 2026-12-24). Payloads allocated on arrival and freed once
+    // taken bound it by the samples in flight. The hot path's readers keep the default: a
+    // malloc per batch there is not free, and 64 slots bound them already.
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+  }
   return qos;
 }
 
