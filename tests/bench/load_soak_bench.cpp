@@ -4,8 +4,8 @@
 // second `pursuit train` run on another domain (started, then stopped with SIGINT). Steps/s is
 // sampled every second. For each burst it prints the steps/s during it and how long after its
 // end the rate was back to 90 % of the unloaded rate (the median of the seconds before the first
-// burst); and each service's CPU share before the first burst and over the last burst-free
-// interval, so that a service left busier than it was shows.
+// burst); and each service's CPU share and CPU per step before the first burst and over the
+// last burst-free interval, with each interval's rate, so that a service left busier shows.
 //
 //   build/bin/pursuit_load_soak_bench [--seconds 600] [--burst-every 60] [--burst-s 15]
 //                                     [--simulators 2] [--slots 2]
