@@ -12,7 +12,8 @@ enum class Purpose {
   kRouted,      // hot-path batches on a topic of one receiver (an actor's observations, a
                 // simulator's actions): as kBatch, but transient-local, so that a writer created
                 // when its receiver first shows up loses nothing to matching (DESIGN.md §4)
-  kExperience,  // pooled transitions: reliable, keep-all with bounded resources
+  kExperience,  // pooled transitions: reliable, keep-all with bounded resources; readers free
+                // each payload once taken (ReaderQos)
   kLatched,     // state a late joiner needs (snapshots, run config): transient-local keep-last-1
   kHeartbeat,   // service status: volatile keep-last-1, with a deadline and automatic liveliness
   kRequest,     // request/reply traffic: reliable, volatile
