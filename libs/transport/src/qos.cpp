@@ -79,6 +79,13 @@ dds::DataWriterQos WriterQos(Purpose purpose) {
     // Fast DDS repairs a lost reliable sample only after the writer's next heartbeat (default
     // every 3 s): under load a dropped Observation stalled its episode until the lease expired.
     qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50000000);
+    // A sample sent to a reader stays "underway" for the nack suppression time, then waits for
+    // its acknowledgment. Fast DDS's default of 0 turns it over at once, on the participant's
+    // event thread: a wake-up of that thread for every sample written. On the hot path that was
+    // 5,200 wake-ups per second in the learner alone, and 10 ms cut the head's 2 x 2 overhead per
+    // step from 85-94 to 58-66 us (docs/results/pipeline.md). A sample lost on the way is still
+    // repaired at the reader's next NACK, which answers a heartbeat (every 50 ms at most).
+    qos.reliable_writer_qos().times.nackSupressionDuration = DdsDuration(kNackSuppressionS);
   }
   if (purpose == Purpose::kExperience) {
     // Keep-all samples stay in the writer until every reader acknowledged them, and readers

@@ -35,6 +35,9 @@ inline constexpr int kControlDepth = 32;           // samples kept per env and c
 // Batches kept per writer of a batch topic: one per simulator and step is in flight in lock-step,
 // so the depth only covers repairs of batches lost under load.
 inline constexpr int kBatchDepth = 64;
+// How long a hot-path sample sent to a reader counts as on its way before a NACK for it is
+// answered (WriterQos: Fast DDS's default, 0, costs a wake-up of its event thread per sample).
+inline constexpr double kNackSuppressionS = 0.01;
 
 // Liveliness lease and status period of heartbeats, in seconds. A peer that misses its lease is
 // considered gone.
