@@ -6,6 +6,7 @@ add_library(pursuit_core
   src/logging.cpp
   src/seeding.cpp
   src/sha256.cpp
+  src/work_sharing.cpp
   src/progress_bar.cpp)
 add_library(pursuit::core ALIAS pursuit_core)
 target_include_directories(pursuit_core PUBLIC include)

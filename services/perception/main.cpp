@@ -17,6 +17,10 @@ int main(int argc, char** argv) {
   app.add_option("--simulators", options.simulators,
                  "serve only the simulators whose id matches this glob (e.g. "
                  "'simulator-hostA-*'; default: all)");
+  app.add_option("--extracting-threads", options.extracting_threads,
+                 "threads that track the frames of different envs at once (1: every frame on the "
+                 "thread that received it)")
+      ->check(CLI::Range(1, 256));
   CLI11_PARSE(app, argc, argv);
   options.service_id = flags.id;
   return RunServiceMain("pursuit-perception", flags, [&](pursuit::transport::Participant& p) {

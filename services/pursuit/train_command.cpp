@@ -145,6 +145,8 @@ std::unique_ptr<services::ServiceSupervisor> StartLocalServices(
   services::LocalServices local;
   local.simulators = experiment.services.simulators;
   local.slots = experiment.services.slots;
+  local.stepping_threads = experiment.services.stepping_threads;
+  local.extracting_threads = experiment.services.extracting_threads;
   local.evaluator = !experiment.eval.scenarios.empty();
   local.learner_args = {"--experiment", run.File("config.yaml")};
   auto supervisor = std::make_unique<services::ServiceSupervisor>(

@@ -9,8 +9,13 @@ int main(int argc, char** argv) {
   AddCommonFlags(app, flags);
   int slots = 2;
   app.add_option("--slots", slots, "environments run in parallel")->check(CLI::Range(1, 256));
+  int stepping_threads = 1;
+  app.add_option("--stepping-threads", stepping_threads,
+                 "threads that step the slots of one action batch at once, at most one per slot "
+                 "(1: every slot on the thread that received the actions)")
+      ->check(CLI::Range(1, 256));
   CLI11_PARSE(app, argc, argv);
   return RunServiceMain("pursuit-simulator", flags, [&](pursuit::transport::Participant& p) {
-    return std::make_unique<SimulatorService>(p, SimulatorOptions{flags.id, slots});
+    return std::make_unique<SimulatorService>(p, SimulatorOptions{flags.id, slots, stepping_threads});
   });
 }

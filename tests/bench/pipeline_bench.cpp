@@ -102,11 +102,14 @@ struct PipelineResult {
 };
 
 PipelineResult Pipeline(const std::string& scenario, const std::string& policy, int episodes,
-                        int simulators, int slots, uint64_t run_seed, int domain) {
+                        int simulators, int slots, int stepping_threads, int extracting_threads,
+                        uint64_t run_seed, int domain) {
   const std::string logs = std::filesystem::temp_directory_path() / "pursuit-bench-logs";
   services::LocalServices local;
   local.simulators = simulators;
   local.slots = slots;
+  local.stepping_threads = stepping_threads;
+  local.extracting_threads = extracting_threads;
   local.evaluator = false;
   bench::LocalPipeline pipeline(local, domain, logs, "bench",
                                 {"simulator", "perception", "learner"});
@@ -150,12 +153,20 @@ int main(int argc, char** argv) {
   int simulators = 2;
   int slots = 2;
   int domain = 190;
+  int stepping_threads = 0;
+  int extracting_threads = 0;
   app.add_option("--scenario", scenario, "scenario (head/swing; snake/train, snake/eval, ...)");
   app.add_option("--policy", policy, "the scenario robot's baseline (tpm; gait-steer, ...)");
   app.add_option("--episodes", episodes, "episodes per measurement")->check(CLI::PositiveNumber);
   app.add_option("--simulators", simulators, "simulator processes in the pipeline")
       ->check(CLI::PositiveNumber);
   app.add_option("--slots", slots, "envs per simulator")->check(CLI::PositiveNumber);
+  app.add_option("--stepping-threads", stepping_threads,
+                 "each simulator's --stepping-threads (0: the simulator's default)")
+      ->check(CLI::Range(0, 256));
+  app.add_option("--extracting-threads", extracting_threads,
+                 "perception's --extracting-threads (0: perception's default)")
+      ->check(CLI::Range(0, 256));
   app.add_option("--domain", domain, "DDS domain for the pipeline")->check(CLI::Range(0, 232));
   CLI11_PARSE(app, argc, argv);
   pursuit::core::SetupLogging("warn");
@@ -164,7 +175,8 @@ int main(int argc, char** argv) {
   PipelineResult pipe;
   try {
     in_process = InProcess(scenario, policy, episodes, envs, 7);
-    pipe = Pipeline(scenario, policy, episodes, simulators, slots, 7, domain);
+    pipe = Pipeline(scenario, policy, episodes, simulators, slots, stepping_threads,
+                    extracting_threads, 7, domain);
   } catch (const std::exception& e) {  // caught, so that the services it started are stopped
     std::fprintf(stderr, "pursuit_pipeline_bench: %s\n", e.what());
     return 1;

@@ -34,7 +34,7 @@ TEST(CliBadInput, EveryBadKeyIsReportedAtOnce) {
                               "  scenario: head/nope\n"
                               "  behaviour: pid\n"
                               "  episodes: -3\n"
-                              "services: {slots: many}\n");
+                              "services: {slots: many, stepping_threads: 0}\n");
   const auto r = Train(path);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find(path + ":3: train.scenario: unknown scenario 'head/nope'; known "
@@ -48,6 +48,10 @@ TEST(CliBadInput, EveryBadKeyIsReportedAtOnce) {
       << r.output;
   EXPECT_NE(r.output.find(path + ":5: train.episodes"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(path + ":6: services.slots: expected an integer"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(path + ":6: services.stepping_threads: 0 is out of range; accepted: "
+                                 "[1, 256]"),
+            std::string::npos)
       << r.output;
 }
 

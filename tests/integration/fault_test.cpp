@@ -64,14 +64,14 @@ pid_t SteppedSimulator(const std::string& domain, pid_t pid = 0) {
   return stepped;
 }
 
-// A run of `episodes` head episodes of 900 steps that survived a fault with an attempt or more
-// re-run: every step counted once, from its report.json.
-void ExpectEveryStepOnceAfterARerun(const nlohmann::json& report, int episodes) {
+// A run of `episodes` head episodes of `steps` steps (900: 60 s) that survived a fault with an
+// attempt or more re-run: every step counted once, from its report.json.
+void ExpectEveryStepOnceAfterARerun(const nlohmann::json& report, int episodes, int steps = 900) {
   const auto& t = report["transitions"];
   EXPECT_EQ(report["episodes"], episodes);
-  EXPECT_EQ(report["env_steps"], episodes * 900);
-  EXPECT_EQ(t["published"], episodes * 900);
-  EXPECT_EQ(t["received_by_learners"], episodes * 900);
+  EXPECT_EQ(report["env_steps"], episodes * steps);
+  EXPECT_EQ(t["published"], episodes * steps);
+  EXPECT_EQ(t["received_by_learners"], episodes * steps);
   EXPECT_EQ(t["duplicates_at_learners"], 0);
   EXPECT_GE(t["retried_attempts"], 1);  // the lost attempts ran again
 }
@@ -83,7 +83,10 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "146", "--out",
                       out, "--set", "train.episodes=8", "--set", "eval.scenarios=[]",
                       // Long episodes: the kill lands while the victim is in the middle of one.
-                      "--set", "scenarios.head/swing.episode_s=60"},
+                      // Of 60 s (900 steps), the 8 episodes were over 3 s after the start once
+                      // the pipeline ran 6,000 steps/s, before the status query had seen the
+                      // victim step (2026-12-24).
+                      "--set", "scenarios.head/swing.episode_s=300"},
                      out + "-train.log");
   // Once the first simulator runs episodes, kill it without warning.
   const pid_t victim = services.processes[0].Pid();
@@ -96,7 +99,7 @@ TEST(Faults, KilledSimulatorsEpisodesAreRerunAndEveryTransitionCountedOnce) {
   const double detected = DetectedAfter(out + "-train.log", killed_at);
   std::printf("killed simulator dropped after %.2f s\n", detected);
   EXPECT_GT(detected, 0.0) << "the run never noticed the killed simulator";
-  ExpectEveryStepOnceAfterARerun(ReadJson(out + "/report.json"), 8);
+  ExpectEveryStepOnceAfterARerun(ReadJson(out + "/report.json"), 8, 4500);
 }
 
 // A simulator stopped with SIGSTOP is hung, not dead: its heartbeats stop, so it is dropped and

@@ -58,5 +58,32 @@ TEST(Scale, TenEvaluationRequestsInARowToTheSameServicesGiveTheSameAnswer) {
   for (auto& c : children) c.Stop();
 }
 
+// The slots of a simulator stepped on two threads, and perception tracking the frames of two envs
+// at once, give the same episodes as one thread each: the worlds and the extractors are
+// independent, and the rows keep their order (domain 217).
+TEST(Scale, SteppingAndTrackingOnTwoThreadsGiveTheSameEpisodes) {
+  const int domain = 217;
+  nlohmann::json answers[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    services::LocalServices local;
+    local.simulators = 1;
+    local.slots = 4;
+    local.stepping_threads = threads;
+    local.extracting_threads = threads;
+    local.learner = false;
+    auto children = services::StartLocalServices(
+        local, domain, FreshDir("threads-" + std::to_string(threads) + "-logs"), "warn");
+    transport::Participant participant({domain, "threads-test"});
+    services::PeerDirectory peers(participant);
+    services::WaitForServices(peers, {"simulator", "perception", "evaluator"}, 60.0);
+    answers[threads - 1] = services::RequestEvaluation(
+        participant, "threads-test", "tpm", "head/swing", "episode_s: 3.0", 8, 1, 11, 20.0);
+    answers[threads - 1].erase("trace");
+    EXPECT_EQ(answers[threads - 1]["failed_episodes"], 0) << "threads " << threads;
+    for (auto& c : children) c.Stop();
+  }
+  EXPECT_EQ(answers[1], answers[0]);
+}
+
 }  // namespace
 }  // namespace pursuit::testing

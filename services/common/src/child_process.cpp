@@ -144,10 +144,19 @@ std::vector<ServiceCommand> LocalServiceCommands(const LocalServices& what, int 
     commands.push_back({name, argv, log_dir + "/" + name + ".log"});
   };
   for (int i = 0; i < what.simulators; ++i) {
-    add("pursuit-simulator", "simulator-" + std::to_string(i),
-        {"--slots", std::to_string(what.slots)});
+    std::vector<std::string> extra{"--slots", std::to_string(what.slots)};
+    if (what.stepping_threads > 0) {
+      extra.insert(extra.end(), {"--stepping-threads", std::to_string(what.stepping_threads)});
+    }
+    add("pursuit-simulator", "simulator-" + std::to_string(i), extra);
   }
-  if (what.perception) add("pursuit-perception", "perception", {});
+  if (what.perception) {
+    std::vector<std::string> extra;
+    if (what.extracting_threads > 0) {
+      extra = {"--extracting-threads", std::to_string(what.extracting_threads)};
+    }
+    add("pursuit-perception", "perception", extra);
+  }
   if (what.learner) add("pursuit-learner", "learner", what.learner_args);
   if (what.evaluator) add("pursuit-evaluator", "evaluator", {});
   return commands;

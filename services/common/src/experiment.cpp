@@ -184,9 +184,14 @@ void ReadEval(const core::ConfigNode& eval, Experiment& e) {
 }
 
 void ReadServices(const core::ConfigNode& services, Experiment& e) {
-  services.RejectUnknownKeys({"simulators", "slots", "lease_s", "wait_for_services_s"});
+  services.RejectUnknownKeys({"simulators", "slots", "stepping_threads", "extracting_threads",
+                              "lease_s", "wait_for_services_s"});
   e.services.simulators = services.GetInt("simulators", e.services.simulators, 1, 64);
   e.services.slots = services.GetInt("slots", e.services.slots, 1, 256);
+  e.services.stepping_threads =
+      services.GetInt("stepping_threads", e.services.stepping_threads, 1, 256);
+  e.services.extracting_threads =
+      services.GetInt("extracting_threads", e.services.extracting_threads, 1, 256);
   e.services.lease_s = services.GetDouble("lease_s", e.services.lease_s, 0.5, 3600.0);
   e.services.wait_for_services_s =
       services.GetDouble("wait_for_services_s", e.services.wait_for_services_s, 1.0, 3600.0);

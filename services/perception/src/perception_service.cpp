@@ -1,6 +1,8 @@
 #include "pursuit/services/perception_service.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <set>
 #include <thread>
 
 #include "pursuit/core/clock.hpp"
@@ -40,7 +42,8 @@ PerceptionService::PerceptionService(transport::Participant& participant,
               },
               SimulatorPartitions(options_.simulators)),
       status_(participant, ServiceIdentity{id_, "perception", 0},
-              [this] { return CountersNow(); }) {
+              [this] { return CountersNow(); }),
+      extracting_(std::max(1, options_.extracting_threads)) {
   // The learner's route is read by the learner and by the coordinator, which only watches: made
   // now, its writer has matched both before the first episode (see RoutedWriters).
   observations_.Open(topics::kLearnerActor);
@@ -178,8 +181,7 @@ void PerceptionService::FinishWithoutFrame(const msg::SensorRow& row,
   env.Finish();
 }
 
-std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorRow& row,
-                                                              transport::WriterId writer) {
+msg::ObservationRow PerceptionService::RowHeader(const msg::SensorRow& row) {
   msg::ObservationRow out;
   out.env_id(row.env_id());
   out.episode_id(row.episode_id());
@@ -189,6 +191,12 @@ std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorR
   out.owner(row.owner());
   out.terminal(row.terminal());
   out.result(row.result());
+  return out;
+}
+
+std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorRow& row,
+                                                              transport::WriterId writer) {
+  msg::ObservationRow out = RowHeader(row);
   if (!row.has_frame()) {  // an episode that ended in an error: passed on as it is
     if (row.terminal()) FinishWithoutFrame(row, writer);
     return out;
@@ -208,9 +216,7 @@ std::optional<msg::ObservationRow> PerceptionService::Process(const msg::SensorR
 void PerceptionService::OnBatches(std::vector<msg::SensorBatch>&& batches,
                                   const std::vector<transport::WriterId>& writers) {
   std::lock_guard<std::mutex> lock(mutex_);
-  // One answer per simulator and actor for everything taken at once: batches of one simulator
-  // that arrived together go back as one, which keeps its slots in lock-step.
-  std::map<std::pair<std::string, std::string>, msg::ObservationBatch> out;
+  std::vector<RowJob> jobs;
   for (size_t i = 0; i < batches.size(); ++i) {
     const msg::SensorBatch& batch = batches[i];
     ++batches_;
@@ -219,21 +225,81 @@ void PerceptionService::OnBatches(std::vector<msg::SensorBatch>&& batches,
       continue;
     }
     for (const auto& row : batch.rows()) {
-      auto processed = Process(row, writers[i]);
-      if (!processed) continue;
-      msg::ObservationBatch& answer = out[{batch.simulator_id(), row.actor()}];
-      if (answer.rows().empty()) {
-        answer.simulator_id(batch.simulator_id());
-        answer.actor(row.actor());
-      }
-      answer.frame_publish_ns(batch.publish_ns());
-      answer.rows().push_back(std::move(*processed));
+      RowJob& job = jobs.emplace_back();
+      job.batch = &batch;
+      job.row = &row;
+      job.writer = writers[i];
     }
+  }
+  if (CanExtractAtOnce(jobs)) {
+    ExtractAtOnce(jobs);
+  } else {
+    for (RowJob& job : jobs) {
+      auto processed = Process(*job.row, job.writer);
+      job.taken = processed.has_value();
+      if (job.taken) job.out = std::move(*processed);
+    }
+  }
+  // One answer per simulator and actor for everything taken at once: batches of one simulator
+  // that arrived together go back as one, which keeps its slots in lock-step.
+  std::map<std::pair<std::string, std::string>, msg::ObservationBatch> out;
+  for (RowJob& job : jobs) {
+    if (!job.taken) continue;
+    msg::ObservationBatch& answer = out[{job.batch->simulator_id(), job.row->actor()}];
+    if (answer.rows().empty()) {
+      answer.simulator_id(job.batch->simulator_id());
+      answer.actor(job.row->actor());
+    }
+    answer.frame_publish_ns(job.batch->publish_ns());
+    answer.rows().push_back(std::move(job.out));
   }
   const double now = core::MonotonicSeconds();
   for (const auto& [route, answer] : out) {
     if (!observations_.Write(route.second, answer)) ++refused_routes_;
     if (route.second == topics::kLearnerActor) watch_.Add(answer, now);
+  }
+}
+
+bool PerceptionService::CanExtractAtOnce(const std::vector<RowJob>& jobs) const {
+  if (extracting_.Threads() == 1 || jobs.size() < 2) return false;
+  // Each row may add an attempt: with no room for all of them, a later row's eviction could take
+  // the state of an earlier one, so such takes go row by row.
+  if (envs_.size() + jobs.size() > kMaxExtractors) return false;
+  // Two rows of one attempt (a repeat, or two steps taken at once) share an extractor.
+  std::set<AttemptKey> attempts;
+  for (const RowJob& job : jobs) {
+    const msg::SensorRow& r = *job.row;
+    if (!attempts.insert({r.owner(), r.env_id(), r.episode_id(), r.attempt()}).second) return false;
+  }
+  return true;
+}
+
+void PerceptionService::ExtractAtOnce(std::vector<RowJob>& jobs) {
+  // In order, as row by row: the step order and the attempts' states; then the frames of
+  // different attempts, each with its own extractor, on the extracting threads at once.
+  for (RowJob& job : jobs) {
+    const msg::SensorRow& row = *job.row;
+    job.out = RowHeader(row);
+    if (!row.has_frame()) {
+      if (row.terminal()) FinishWithoutFrame(row, job.writer);
+      job.taken = true;
+      continue;
+    }
+    job.env = InStepOrder(row, job.writer);
+    job.taken = job.env != nullptr;
+  }
+  extracting_.Run(jobs.size(), [this, &jobs](size_t k) {
+    RowJob& job = jobs[k];
+    if (job.env == nullptr) return;
+    std::string error;
+    try {
+      if (!Extract(*job.row, *job.env, job.out, error)) Refuse(*job.row, error, job.out);
+    } catch (const std::exception& e) {
+      Refuse(*job.row, e.what(), job.out);
+    }
+  });
+  for (RowJob& job : jobs) {
+    if (job.env != nullptr && job.out.terminal()) job.env->Finish();
   }
 }
 

@@ -11,6 +11,7 @@
 #include "pursuit/services/convert.hpp"
 #include "pursuit/services/sample_limits.hpp"
 #include "pursuit/services/topics.hpp"
+#include "pursuit/sim/ode_handles.hpp"
 
 namespace pursuit::services {
 
@@ -30,7 +31,8 @@ SimulatorService::SimulatorService(transport::Participant& participant, Simulato
                  OnActions(std::move(b), w);
                }),
       status_(participant, ServiceIdentity{id_, "simulator", static_cast<uint32_t>(options.slots)},
-              [this] { return CountersNow(); }) {
+              [this] { return CountersNow(); }),
+      stepping_(std::min(options.slots, std::max(1, options.stepping_threads))) {
   pending_.simulator_id(id_);
   for (auto& b : sent_) b.simulator_id(id_);
 }
@@ -51,7 +53,9 @@ Counters SimulatorService::CountersNow() const {
 }
 
 void SimulatorService::Run() {
-  core::Logger("simulator")->info("{} serving {} slots", id_, options_.slots);
+  core::Logger("simulator")
+      ->info("{} serving {} slots, stepped on {} thread(s)", id_, options_.slots,
+             stepping_.Threads());
   while (!StopRequested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     std::lock_guard<std::mutex> lock(mutex_);
@@ -190,6 +194,7 @@ bool SimulatorService::MayStart(const Slot& slot, const msg::EpisodeCommand& com
 void SimulatorService::OnActions(std::vector<msg::ActionBatch>&& batches,
                                  const std::vector<transport::WriterId>& writers) {
   std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<SlotStep> steps;
   for (size_t i = 0; i < batches.size(); ++i) {
     const msg::ActionBatch& batch = batches[i];
     // A step has at most one action per slot.
@@ -202,17 +207,45 @@ void SimulatorService::OnActions(std::vector<msg::ActionBatch>&& batches,
       latency_.Add(static_cast<double>(core::MonotonicNanos() - batch.frame_publish_ns()) / 1e3);
     }
     for (const auto& row : batch.rows()) {
-      try {
-        OnAction(row, writers[i]);
-      } catch (const std::exception& e) {  // never across the DDS callback
-        core::Logger("simulator")->error("action for env {}: {}", row.env_id(), e.what());
+      Slot* slot = Accept(row, writers[i]);
+      if (slot != nullptr) {
+        SlotStep& step = steps.emplace_back();
+        step.slot = slot;
+        step.step = row.step();
+        step.policy_version = row.policy_version();
+        step.action.assign(row.values().begin(), row.values().end());
       }
     }
+  }
+  // The slots' worlds are independent: they step at once on the stepping threads, and their rows
+  // are queued afterwards in the order their actions came, as on one thread.
+  stepping_.Run(steps.size(), [&steps](size_t k) {
+    SlotStep& s = steps[k];
+    try {
+      sim::ode::EnsureInitialised();  // ODE's data for this thread, once per thread
+      s.outcome = s.slot->env->Step(s.action);
+      s.stepped = true;
+    } catch (const std::exception& e) {  // never across the DDS callback, nor a helper thread
+      s.error = e.what();
+    }
+  });
+  for (SlotStep& s : steps) {
+    if (!s.stepped) {
+      core::Logger("simulator")->error("action for env {}: {}", s.slot->env_id, s.error);
+      continue;
+    }
+    ++steps_;
+    msg::StepResult result = ToMsg(s.step, s.action, s.policy_version, s.outcome);
+    result.ground_truth(ToMsg(s.slot->env->GroundTruth()));
+    const bool done = s.outcome.terminated || s.outcome.truncated;
+    QueueRow(*s.slot, done, std::move(result));
+    if (done) s.slot->active = false;
   }
   Publish();
 }
 
-void SimulatorService::OnAction(const msg::ActionRow& action, transport::WriterId writer) {
+SimulatorService::Slot* SimulatorService::Accept(const msg::ActionRow& action,
+                                                 transport::WriterId writer) {
   Slot* slot = nullptr;
   for (auto& s : slots_) {
     if (s.active && s.env_id == action.env_id()) slot = &s;
@@ -221,12 +254,12 @@ void SimulatorService::OnAction(const msg::ActionRow& action, transport::WriterI
       slot->attempt != action.attempt() || !slot->awaiting_action ||
       static_cast<int>(action.step()) != slot->env->Reading().step) {
     ++stale_actions_;  // an old attempt's, a repeated one, or one for a slot reset since
-    return;
+    return nullptr;
   }
   // An attempt's actions come from one writer, its actor's: the one that sent its first.
   if (slot->actor_writer != 0 && slot->actor_writer != writer) {
     ++foreign_actions_;
-    return;
+    return nullptr;
   }
   slot->actor_writer = writer;
   slot->awaiting_action = false;
@@ -244,16 +277,9 @@ void SimulatorService::OnAction(const msg::ActionRow& action, transport::WriterI
                detail);
     QueueFailure(*slot, FailedStep(action.step(), 1, detail));
     slot->active = false;
-    return;
+    return nullptr;
   }
-  const std::vector<double> a(values.begin(), values.end());
-  const sim::StepOutcome outcome = slot->env->Step(a);
-  ++steps_;
-  msg::StepResult result = ToMsg(action.step(), a, action.policy_version(), outcome);
-  result.ground_truth(ToMsg(slot->env->GroundTruth()));
-  const bool done = outcome.terminated || outcome.truncated;
-  QueueRow(*slot, done, std::move(result));
-  if (done) slot->active = false;
+  return slot;
 }
 
 void SimulatorService::QueueRow(Slot& slot, bool terminal, msg::StepResult result) {

@@ -15,8 +15,13 @@ namespace pursuit::sim::ode {
 // for the calling thread. Call before creating any ODE object on a thread.
 void EnsureInitialised();
 
+// A world owns the threading implementation it steps with (MakeWorld).
 struct WorldDeleter {
-  void operator()(dWorldID world) const { dWorldDestroy(world); }
+  dThreadingImplementationID threading = nullptr;
+  void operator()(dWorldID world) const {
+    dWorldDestroy(world);
+    if (threading != nullptr) dThreadingFreeImplementation(threading);
+  }
 };
 struct SpaceDeleter {
   void operator()(dSpaceID space) const { dSpaceDestroy(space); }
@@ -41,9 +46,16 @@ using Joint = std::unique_ptr<std::remove_pointer_t<dJointID>, JointDeleter>;
 using Geom = std::unique_ptr<std::remove_pointer_t<dGeomID>, GeomDeleter>;
 using JointGroup = std::unique_ptr<std::remove_pointer_t<dJointGroupID>, JointGroupDeleter>;
 
+// Each world steps with a self-threaded implementation of its own: without one, ODE steps every
+// world with one default implementation shared by the process, and worlds stepped on two threads
+// at once (a simulator's slots, services/simulator) failed ODE's assertions in it.
 inline World MakeWorld() {
   EnsureInitialised();
-  return World(dWorldCreate());
+  dThreadingImplementationID threading = dThreadingAllocateSelfThreadedImplementation();
+  World world(dWorldCreate(), WorldDeleter{threading});
+  dWorldSetStepThreadingImplementation(world.get(), dThreadingImplementationGetFunctions(threading),
+                                       threading);
+  return world;
 }
 inline Body MakeBody(dWorldID world) { return Body(dBodyCreate(world)); }
 // A hinge in no joint group (destroyed individually by its owner).

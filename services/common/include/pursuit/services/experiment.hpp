@@ -51,6 +51,11 @@ struct EvalSection {
 struct ServicesSection {
   int simulators = 2;       // simulator processes started by `pursuit train` (embedded mode)
   int slots = 2;            // parallel environments per simulator
+  // Each simulator's --stepping-threads and perception's --extracting-threads: 1 does every
+  // env's step (and frame) of a batch on the thread that received it; more use idle cores
+  // (docs/results/pipeline.md has when that pays).
+  int stepping_threads = 1;
+  int extracting_threads = 1;
   double lease_s = 15.0;    // an episode with no sample for this long is re-run elsewhere
   double wait_for_services_s = 30.0;
 };

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "pursuit/core/work_sharing.hpp"
+
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/robots/robot.hpp"
 #include "pursuit/services/service.hpp"
@@ -41,6 +43,8 @@ struct PerceptionOptions {
   // simulator gone: a runner re-runs an attempt silent for its lease, 15 s by default), and its
   // extractor is among the first to make room.
   double attempt_idle_s = 30.0;
+  // Threads that track the frames of one take at once, the DDS thread included (1: all on it).
+  int extracting_threads = 1;
 };
 
 // The status of a row whose frame perception refused.
@@ -104,6 +108,20 @@ class PerceptionService final : public Service {
   void Refuse(const msg::SensorRow& row, const std::string& error, msg::ObservationRow& out);
   void OnBatches(std::vector<msg::SensorBatch>&& batches,
                  const std::vector<transport::WriterId>& writers);
+  // A row of a take, and what became of it.
+  struct RowJob {
+    const msg::SensorBatch* batch = nullptr;
+    const msg::SensorRow* row = nullptr;
+    transport::WriterId writer = 0;
+    msg::ObservationRow out;
+    EnvState* env = nullptr;  // its attempt's state, when its frame is to be tracked
+    bool taken = false;       // false: dropped (out of step order, or not its attempt's writer)
+  };
+  static msg::ObservationRow RowHeader(const msg::SensorRow& row);
+  // Whether the rows of a take can be tracked at once: of different attempts, and room for all.
+  bool CanExtractAtOnce(const std::vector<RowJob>& jobs) const;
+  // Process() for every row of a take, the tracking of their frames on the extracting threads.
+  void ExtractAtOnce(std::vector<RowJob>& jobs);
 
   std::string id_;
   PerceptionOptions options_;
@@ -126,6 +144,7 @@ class PerceptionService final : public Service {
   WatchBatches watch_;
   transport::Reader<msg::SensorBatchPubSubType> reader_;
   StatusPublisher status_;
+  core::WorkSharing extracting_;  // last: its threads stop before anything they may touch goes
 };
 
 }  // namespace pursuit::services

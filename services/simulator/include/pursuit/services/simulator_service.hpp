@@ -21,6 +21,7 @@
 #include <mutex>
 #include <vector>
 
+#include "pursuit/core/work_sharing.hpp"
 #include "pursuit/msg/controlPubSubTypes.h"
 #include "pursuit/services/attempt_history.hpp"
 #include "pursuit/services/latency_recorder.hpp"
@@ -33,6 +34,8 @@ namespace pursuit::services {
 struct SimulatorOptions {
   std::string service_id;  // empty: derived from kind, host and pid
   int slots = 2;
+  // Threads that step the slots of one action batch, the DDS thread included (1: all on it).
+  int stepping_threads = 1;
 };
 
 class SimulatorService final : public Service {
@@ -71,7 +74,19 @@ class SimulatorService final : public Service {
   bool MayStart(const Slot& slot, const msg::EpisodeCommand& command, std::string& why);
   void OnActions(std::vector<msg::ActionBatch>&& batches,
                  const std::vector<transport::WriterId>& writers);
-  void OnAction(const msg::ActionRow& action, transport::WriterId writer);
+  // The slot an action is for, once it is checked (nullptr: refused and counted; a rejected
+  // action ends its episode with an error row).
+  Slot* Accept(const msg::ActionRow& action, transport::WriterId writer);
+  // One slot's step of an action batch, stepped on any of the stepping threads.
+  struct SlotStep {
+    Slot* slot = nullptr;
+    uint32_t step = 0;
+    uint32_t policy_version = 0;
+    std::vector<double> action;
+    sim::StepOutcome outcome;
+    bool stepped = false;
+    std::string error;  // what Step threw, when it did
+  };
   // Queues the slot's current reading (and the result of the step that led to it) for the next
   // batch; a row without a reading for an episode that ended in an error.
   void QueueRow(Slot& slot, bool terminal, msg::StepResult result);
@@ -118,6 +133,7 @@ class SimulatorService final : public Service {
   transport::Reader<msg::EpisodeCommandPubSubType> commands_;
   transport::Reader<msg::ActionBatchPubSubType> actions_;
   StatusPublisher status_;
+  core::WorkSharing stepping_;  // last: its threads stop before anything they may touch goes
 };
 
 }  // namespace pursuit::services
