@@ -145,6 +145,7 @@ std::unique_ptr<services::ServiceSupervisor> StartLocalServices(
   services::LocalServices local;
   local.simulators = experiment.services.simulators;
   local.slots = experiment.services.slots;
+  local.lanes = experiment.services.lanes;
   local.stepping_threads = experiment.services.stepping_threads;
   local.extracting_threads = experiment.services.extracting_threads;
   local.evaluator = !experiment.eval.scenarios.empty();

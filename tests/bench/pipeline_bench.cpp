@@ -102,12 +102,13 @@ struct PipelineResult {
 };
 
 PipelineResult Pipeline(const std::string& scenario, const std::string& policy, int episodes,
-                        int simulators, int slots, int stepping_threads, int extracting_threads,
-                        uint64_t run_seed, int domain) {
+                        int simulators, int slots, int lanes, int stepping_threads,
+                        int extracting_threads, uint64_t run_seed, int domain) {
   const std::string logs = std::filesystem::temp_directory_path() / "pursuit-bench-logs";
   services::LocalServices local;
   local.simulators = simulators;
   local.slots = slots;
+  local.lanes = lanes;
   local.stepping_threads = stepping_threads;
   local.extracting_threads = extracting_threads;
   local.evaluator = false;
@@ -153,6 +154,7 @@ int main(int argc, char** argv) {
   int simulators = 2;
   int slots = 2;
   int domain = 190;
+  int lanes = 0;
   int stepping_threads = 0;
   int extracting_threads = 0;
   app.add_option("--scenario", scenario, "scenario (head/swing; snake/train, snake/eval, ...)");
@@ -161,6 +163,8 @@ int main(int argc, char** argv) {
   app.add_option("--simulators", simulators, "simulator processes in the pipeline")
       ->check(CLI::PositiveNumber);
   app.add_option("--slots", slots, "envs per simulator")->check(CLI::PositiveNumber);
+  app.add_option("--lanes", lanes, "each simulator's --lanes (0: the simulator's default)")
+      ->check(CLI::Range(0, 256));
   app.add_option("--stepping-threads", stepping_threads,
                  "each simulator's --stepping-threads (0: the simulator's default)")
       ->check(CLI::Range(0, 256));
@@ -175,7 +179,7 @@ int main(int argc, char** argv) {
   PipelineResult pipe;
   try {
     in_process = InProcess(scenario, policy, episodes, envs, 7);
-    pipe = Pipeline(scenario, policy, episodes, simulators, slots, stepping_threads,
+    pipe = Pipeline(scenario, policy, episodes, simulators, slots, lanes, stepping_threads,
                     extracting_threads, 7, domain);
   } catch (const std::exception& e) {  // caught, so that the services it started are stopped
     std::fprintf(stderr, "pursuit_pipeline_bench: %s\n", e.what());

@@ -6,6 +6,9 @@
 // version, with timings, is tests/bench/eval_soak_bench.cpp.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "pursuit/services/child_process.hpp"
 #include "pursuit/services/coordinator.hpp"
 #include "pursuit/services/status_board.hpp"
@@ -58,16 +61,17 @@ TEST(Scale, TenEvaluationRequestsInARowToTheSameServicesGiveTheSameAnswer) {
   for (auto& c : children) c.Stop();
 }
 
-// The slots of a simulator stepped on two threads, and perception tracking the frames of two envs
-// at once, give the same episodes as one thread each: the worlds and the extractors are
-// independent, and the rows keep their order (domain 217).
-TEST(Scale, SteppingAndTrackingOnTwoThreadsGiveTheSameEpisodes) {
+// A simulator's slots in two lanes, each lane's slots stepped on two threads, and perception
+// tracking the frames of two envs at once give the same episodes as one lane and one thread each:
+// the worlds and the extractors are independent, and the rows keep their order (domain 217).
+TEST(Scale, LanesAndSteppingAndTrackingOnTwoThreadsGiveTheSameEpisodes) {
   const int domain = 217;
   nlohmann::json answers[2];
   for (int threads = 1; threads <= 2; ++threads) {
     services::LocalServices local;
     local.simulators = 1;
     local.slots = 4;
+    local.lanes = threads;
     local.stepping_threads = threads;
     local.extracting_threads = threads;
     local.learner = false;
@@ -80,6 +84,13 @@ TEST(Scale, SteppingAndTrackingOnTwoThreadsGiveTheSameEpisodes) {
         participant, "threads-test", "tpm", "head/swing", "episode_s: 3.0", 8, 1, 11, 20.0);
     answers[threads - 1].erase("trace");
     EXPECT_EQ(answers[threads - 1]["failed_episodes"], 0) << "threads " << threads;
+    // The 8 episodes of one length end four at a time. A reset slot's first row is held only for
+    // a step of slots that await actions: before 2026-12-24 a slot counted as awaiting its own
+    // queued row, so all 8 first rows waited out kResetHoldS (20 ms) each time.
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));  // a heartbeat with the counters
+    for (const auto& s : peers.Live("simulator")) {
+      EXPECT_LT(services::CounterValue(s, "held_rows", 99), 4) << "threads " << threads;
+    }
     for (auto& c : children) c.Stop();
   }
   EXPECT_EQ(answers[1], answers[0]);

@@ -148,6 +148,7 @@ std::vector<ServiceCommand> LocalServiceCommands(const LocalServices& what, int 
     if (what.stepping_threads > 0) {
       extra.insert(extra.end(), {"--stepping-threads", std::to_string(what.stepping_threads)});
     }
+    if (what.lanes > 0) extra.insert(extra.end(), {"--lanes", std::to_string(what.lanes)});
     add("pursuit-simulator", "simulator-" + std::to_string(i), extra);
   }
   if (what.perception) {

@@ -184,10 +184,11 @@ void ReadEval(const core::ConfigNode& eval, Experiment& e) {
 }
 
 void ReadServices(const core::ConfigNode& services, Experiment& e) {
-  services.RejectUnknownKeys({"simulators", "slots", "stepping_threads", "extracting_threads",
-                              "lease_s", "wait_for_services_s"});
+  services.RejectUnknownKeys({"simulators", "slots", "lanes", "stepping_threads",
+                              "extracting_threads", "lease_s", "wait_for_services_s"});
   e.services.simulators = services.GetInt("simulators", e.services.simulators, 1, 64);
   e.services.slots = services.GetInt("slots", e.services.slots, 1, 256);
+  e.services.lanes = services.GetInt("lanes", e.services.lanes, 1, 256);
   e.services.stepping_threads =
       services.GetInt("stepping_threads", e.services.stepping_threads, 1, 256);
   e.services.extracting_threads =

@@ -21,6 +21,7 @@ SimulatorService::SimulatorService(transport::Participant& participant, Simulato
     : id_(options.service_id.empty() ? MakeServiceId("simulator") : options.service_id),
       options_(options),
       slots_(static_cast<size_t>(options.slots)),
+      lanes_(static_cast<size_t>(std::clamp(options.lanes, 1, options.slots))),
       // Also in a partition named after the simulator, so that a perception can serve some
       // simulators only (perception_service.hpp, --simulators).
       sensors_(participant, topics::kSensorBatch, Purpose::kBatch, {"", id_}),
@@ -33,8 +34,13 @@ SimulatorService::SimulatorService(transport::Participant& participant, Simulato
       status_(participant, ServiceIdentity{id_, "simulator", static_cast<uint32_t>(options.slots)},
               [this] { return CountersNow(); }),
       stepping_(std::min(options.slots, std::max(1, options.stepping_threads))) {
-  pending_.simulator_id(id_);
-  for (auto& b : sent_) b.simulator_id(id_);
+  // Slots are dealt into the lanes in turn, so that each lane has as many as the others or one
+  // fewer.
+  for (size_t i = 0; i < slots_.size(); ++i) slots_[i].lane = i % lanes_.size();
+  for (auto& lane : lanes_) {
+    lane.pending.simulator_id(id_);
+    for (auto& b : lane.sent) b.simulator_id(id_);
+  }
 }
 
 Counters SimulatorService::CountersNow() const {
@@ -42,6 +48,7 @@ Counters SimulatorService::CountersNow() const {
           {"episodes", static_cast<double>(episodes_.load())},
           {"batches", static_cast<double>(batches_.load())},
           {"resent_rows", static_cast<double>(resent_rows_.load())},
+          {"held_rows", static_cast<double>(held_rows_.load())},
           {"rejected_actions", static_cast<double>(rejected_actions_.load())},
           {"stale_actions", static_cast<double>(stale_actions_.load())},
           {"foreign_actions", static_cast<double>(foreign_actions_.load())},
@@ -54,15 +61,18 @@ Counters SimulatorService::CountersNow() const {
 
 void SimulatorService::Run() {
   core::Logger("simulator")
-      ->info("{} serving {} slots, stepped on {} thread(s)", id_, options_.slots,
-             stepping_.Threads());
+      ->info("{} serving {} slots in {} lane(s), stepped on {} thread(s)", id_, options_.slots,
+             lanes_.size(), stepping_.Threads());
   while (!StopRequested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     std::lock_guard<std::mutex> lock(mutex_);
-    // Rows of reset slots held for a step of the others that did not come in time.
-    if (!pending_.rows().empty() &&
-        core::MonotonicSeconds() - pending_since_s_ >= kResetHoldS) {
-      Publish();
+    // Rows of reset slots held for a step of their lane's others that did not come in time.
+    for (size_t l = 0; l < lanes_.size(); ++l) {
+      if (!lanes_[l].pending.rows().empty() &&
+          core::MonotonicSeconds() - lanes_[l].pending_since_s >= kResetHoldS) {
+        held_rows_ += lanes_[l].pending.rows().size();
+        Publish(l);
+      }
     }
     ResendAwaitedRowsToNewReaders(core::MonotonicSeconds());
   }
@@ -70,8 +80,19 @@ void SimulatorService::Run() {
 }
 
 bool SimulatorService::AnySlotAwaitsAction() const {
+  for (size_t l = 0; l < lanes_.size(); ++l) {
+    if (AnySlotAwaitsAction(l)) return true;
+  }
+  return false;
+}
+
+bool SimulatorService::AnySlotAwaitsAction(size_t lane) const {
+  // A slot whose row is still queued does not count: until 2026-12-24 it did, so a reset slot
+  // counted as awaiting its own unpublished row, and when every slot of a simulator started an
+  // episode at once (lock-step episodes of one length end together) their first rows waited
+  // kResetHoldS for a step that could not come.
   for (const auto& s : slots_) {
-    if (s.active && s.awaiting_action) return true;
+    if (s.lane == lane && s.active && s.awaiting_action && !s.queued) return true;
   }
   return false;
 }
@@ -86,8 +107,10 @@ void SimulatorService::OnCommands(std::vector<msg::EpisodeCommand>&& commands) {
       core::Logger("simulator")->error("command for env {}: {}", c.env_id(), e.what());
     }
   }
-  // A new episode joins the step of the slots that wait for actions; alone, it goes now.
-  if (!AnySlotAwaitsAction()) Publish();
+  // A new episode joins the step of its lane's slots that wait for actions; alone, it goes now.
+  for (size_t l = 0; l < lanes_.size(); ++l) {
+    if (!AnySlotAwaitsAction(l)) Publish(l);
+  }
 }
 
 void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
@@ -140,6 +163,7 @@ void SimulatorService::OnCommand(const msg::EpisodeCommand& command) {
       }
       // The episode ends at once with an error status so its owner does not wait.
       Slot failed;
+      failed.lane = slot.lane;
       failed.env_id = command.env_id();
       failed.episode_id = command.episode_id();
       failed.attempt = command.attempt();
@@ -241,7 +265,7 @@ void SimulatorService::OnActions(std::vector<msg::ActionBatch>&& batches,
     QueueRow(*s.slot, done, std::move(result));
     if (done) s.slot->active = false;
   }
-  Publish();
+  for (size_t l = 0; l < lanes_.size(); ++l) Publish(l);
 }
 
 SimulatorService::Slot* SimulatorService::Accept(const msg::ActionRow& action,
@@ -283,8 +307,9 @@ SimulatorService::Slot* SimulatorService::Accept(const msg::ActionRow& action,
 }
 
 void SimulatorService::QueueRow(Slot& slot, bool terminal, msg::StepResult result) {
-  if (pending_.rows().empty()) pending_since_s_ = core::MonotonicSeconds();
-  msg::SensorRow& row = pending_.rows().emplace_back();
+  Lane& lane = lanes_[slot.lane];
+  if (lane.pending.rows().empty()) lane.pending_since_s = core::MonotonicSeconds();
+  msg::SensorRow& row = lane.pending.rows().emplace_back();
   row.env_id(slot.env_id);
   row.episode_id(slot.episode_id);
   row.attempt(slot.attempt);
@@ -298,11 +323,13 @@ void SimulatorService::QueueRow(Slot& slot, bool terminal, msg::StepResult resul
   FillSensorRow(slot.env->Reading(), row);
   row.result(std::move(result));
   slot.awaiting_action = !terminal;
+  slot.queued = true;
 }
 
 void SimulatorService::QueueFailure(const Slot& slot, msg::StepResult result) {
-  if (pending_.rows().empty()) pending_since_s_ = core::MonotonicSeconds();
-  msg::SensorRow& row = pending_.rows().emplace_back();
+  Lane& lane = lanes_[slot.lane];
+  if (lane.pending.rows().empty()) lane.pending_since_s = core::MonotonicSeconds();
+  msg::SensorRow& row = lane.pending.rows().emplace_back();
   row.env_id(slot.env_id);
   row.episode_id(slot.episode_id);
   row.attempt(slot.attempt);
@@ -331,15 +358,19 @@ void SimulatorService::WaitForAFrameReader() {
   if (sensors_.MatchedReaders() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
 }
 
-void SimulatorService::Publish() {
-  if (pending_.rows().empty()) return;
+void SimulatorService::Publish(size_t l) {
+  Lane& lane = lanes_[l];
+  if (lane.pending.rows().empty()) return;
   WaitForAFrameReader();
-  pending_.publish_ns(core::MonotonicNanos());
+  lane.pending.publish_ns(core::MonotonicNanos());
   matches_at_last_write_ = sensors_.Matches();
-  sensors_.Write(pending_);
+  sensors_.Write(lane.pending);
   ++batches_;
-  std::swap(pending_, sent_[next_sent_++ % sent_.size()]);
-  pending_.rows().clear();
+  for (auto& s : slots_) {
+    if (s.lane == l) s.queued = false;
+  }
+  std::swap(lane.pending, lane.sent[lane.next_sent++ % lane.sent.size()]);
+  lane.pending.rows().clear();
 }
 
 void SimulatorService::ResendAwaitedRowsToNewReaders(double now) {
@@ -358,9 +389,10 @@ void SimulatorService::ResendAwaitedRowsToNewReaders(double now) {
   for (const auto& s : slots_) {
     if (!s.active || !s.awaiting_action) continue;
     const msg::SensorRow* newest = nullptr;
-    for (size_t back = 1; back <= std::min(next_sent_, sent_.size()) && newest == nullptr;
+    const Lane& lane = lanes_[s.lane];
+    for (size_t back = 1; back <= std::min(lane.next_sent, lane.sent.size()) && newest == nullptr;
          ++back) {
-      for (const auto& row : sent_[(next_sent_ - back) % sent_.size()].rows()) {
+      for (const auto& row : lane.sent[(lane.next_sent - back) % lane.sent.size()].rows()) {
         if (row.env_id() == s.env_id && row.episode_id() == s.episode_id &&
             row.attempt() == s.attempt && static_cast<int>(row.step()) == s.env->Reading().step) {
           newest = &row;

@@ -50,6 +50,7 @@ struct LocalServices {
   int simulators = 1;
   int slots = 2;
   int stepping_threads = 0;    // each simulator's --stepping-threads (0: its default)
+  int lanes = 0;               // each simulator's --lanes (0: its default)
   int extracting_threads = 0;  // perception's --extracting-threads (0: its default)
   bool perception = true;
   bool learner = true;

@@ -51,6 +51,9 @@ struct EvalSection {
 struct ServicesSection {
   int simulators = 2;       // simulator processes started by `pursuit train` (embedded mode)
   int slots = 2;            // parallel environments per simulator
+  // Each simulator's --lanes: its slots stepped and published in that many independent groups
+  // (1: one batch of all slots per step; more hide a round trip, at a batch per lane per step).
+  int lanes = 1;
   // Each simulator's --stepping-threads and perception's --extracting-threads: 1 does every
   // env's step (and frame) of a batch on the thread that received it; more use idle cores
   // (docs/results/pipeline.md has when that pays).

@@ -13,6 +13,11 @@
 // Lock-step is kept on purpose: a slot reset while others wait for their actions joins the batch
 // that those actions produce (after at most kResetHoldS), so the number of samples per step does
 // not grow with the number of slots whose episodes started at different times.
+//
+// Lanes: with `lanes` > 1 the slots are dealt into that many lanes, each stepped in lock-step
+// and published as a SensorBatch of its own. The lanes do not wait for one another, so one lane
+// steps while another's actions are on their way (EnvPool's and Sample Factory's way of hiding
+// a round trip); each lane costs a batch per step. 1 (the default) is one batch of all slots.
 #include <array>
 #include <atomic>
 #include <map>
@@ -36,6 +41,8 @@ struct SimulatorOptions {
   int slots = 2;
   // Threads that step the slots of one action batch, the DDS thread included (1: all on it).
   int stepping_threads = 1;
+  // Lanes the slots are dealt into (at most one per slot; see above).
+  int lanes = 1;
 };
 
 class SimulatorService final : public Service {
@@ -63,9 +70,20 @@ class SimulatorService final : public Service {
     std::unique_ptr<sim::Env> env;
     std::string robot;  // "head" or "snake", sent with every frame
     bool record_image = false;
-    bool awaiting_action = false;  // its last row was published and asked for an action
+    bool awaiting_action = false;  // its last row asked for an action
+    bool queued = false;           // that row waits in its lane's pending batch, unpublished
     double last_activity_s = 0.0;  // when it last started an episode or took an action
     transport::WriterId actor_writer = 0;  // who sent the attempt's first action (0: none yet)
+    size_t lane = 0;  // the lane it steps and publishes in
+  };
+  // A lane's rows to publish, and its batches published last, newest at
+  // sent[(next_sent - 1) % size], swapped with pending rather than copied: a slot's awaited row is
+  // in one of them (a reset slot's row may go in a batch of its own).
+  struct Lane {
+    msg::SensorBatch pending;
+    double pending_since_s = 0.0;  // when its oldest queued row was queued
+    std::array<msg::SensorBatch, 4> sent;
+    size_t next_sent = 0;
   };
 
   void OnCommands(std::vector<msg::EpisodeCommand>&& commands);
@@ -91,8 +109,8 @@ class SimulatorService final : public Service {
   // batch; a row without a reading for an episode that ended in an error.
   void QueueRow(Slot& slot, bool terminal, msg::StepResult result);
   void QueueFailure(const Slot& slot, msg::StepResult result);
-  // Publishes the queued rows as one SensorBatch (nothing when none are queued).
-  void Publish();
+  // Publishes the lane's queued rows as one SensorBatch (nothing when none are queued).
+  void Publish(size_t lane);
   // Before the first batch only: waits (up to 2 s) until a frame reader (perception) has matched.
   void WaitForAFrameReader();
   // A perception that matched after the last batch (one started, or made again on a new
@@ -100,23 +118,20 @@ class SimulatorService final : public Service {
   // each of those episodes would wait out its lease. Sends those rows again, once per new match;
   // a perception that had them drops the repeat.
   void ResendAwaitedRowsToNewReaders(double now);
+  // Whether a slot (of the lane) awaits the action for a row it has published: its step will
+  // publish a batch soon, which a reset slot's first row may join.
   bool AnySlotAwaitsAction() const;
+  bool AnySlotAwaitsAction(size_t lane) const;
   Counters CountersNow() const;
 
   std::string id_;
   SimulatorOptions options_;
   std::vector<Slot> slots_;
   AttemptHistory attempts_;  // what commands started, to refuse stale attempts
-  std::mutex mutex_;  // slots_ and pending_ are touched by the callbacks and Run()
-  msg::SensorBatch pending_;
-  // The batches published last, newest at sent_[(next_sent_ - 1) % size], swapped with pending_
-  // rather than copied: a slot's awaited row is in one of them (a reset slot's row may go in a
-  // batch of its own).
-  std::array<msg::SensorBatch, 4> sent_;
-  size_t next_sent_ = 0;
+  std::mutex mutex_;  // slots_ and lanes_ are touched by the callbacks and Run()
+  std::vector<Lane> lanes_;
   uint64_t matches_at_last_write_ = 0;  // sensors_.Matches() when the last batch was written
   double resend_at_s_ = 0.0;  // when to send the awaited rows again (0: nothing to send)
-  double pending_since_s_ = 0.0;  // when the oldest queued row was queued
   bool waited_for_a_frame_reader_ = false;
   LatencyRecorder latency_;
   std::atomic<uint64_t> steps_{0};
@@ -129,6 +144,7 @@ class SimulatorService final : public Service {
   std::atomic<uint64_t> refused_action_batches_{0};
   std::atomic<uint64_t> batches_{0};
   std::atomic<uint64_t> resent_rows_{0};
+  std::atomic<uint64_t> held_rows_{0};  // rows sent once kResetHoldS was over, not with a step
   transport::Writer<msg::SensorBatchPubSubType> sensors_;
   transport::Reader<msg::EpisodeCommandPubSubType> commands_;
   transport::Reader<msg::ActionBatchPubSubType> actions_;
