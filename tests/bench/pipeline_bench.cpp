@@ -3,8 +3,13 @@
 // ActionBatch received at the simulator) p50/p99.
 //
 //   build/bin/pursuit_pipeline_bench [--scenario head/swing] [--policy tpm] [--episodes 16]
-//                                    [--simulators 2] [--slots 2]
+//                                    [--simulators 2] [--slots 2] [--lanes 1]
+//                                    [--stepping-threads 1] [--extracting-threads 1]
 //   (the snake: --scenario snake/train --policy gait-steer)
+//
+// The pipeline runs the episodes twice: first on the services just started (start-up included,
+// printed as "the first time"), then again on the same services, which is the figure compared
+// with in-process; latency percentiles cover both.
 //
 // In-process: one thread steps envs round-robin: render, perceive, act, physics, through the
 // robot's plug-in (the env, feature extractor and baseline the services use).
@@ -96,6 +101,8 @@ InProcessResult InProcess(const std::string& scenario_name, const std::string& p
 
 struct PipelineResult {
   double steps_per_s = 0.0;
+  double cold_steps_per_s = 0.0;  // the same episodes run first, start-up included
+  double cold_s = 0.0;
   double p50_us = 0.0;
   double p99_us = 0.0;
   double service_cpu_us_per_step = 0.0;  // user + system CPU of the service processes
@@ -124,12 +131,27 @@ PipelineResult Pipeline(const std::string& scenario, const std::string& policy, 
   }
   long steps = 0;
   const std::atomic<bool> stop{false};
+  const auto count = [&](coord::CompletedEpisode&& e) {
+    steps += static_cast<long>(e.transitions.size());
+  };
+  PipelineResult r;
+  // First cold: the services have just started, and the first episodes wait for DDS to match
+  // their readers and writers (the runner, up to 3 s; a simulator's first batch, 0.1 s or more).
+  // That is a run's start-up, paid once; the same episodes again, on the warm services, give
+  // the rate of a run in its stride, which is what the in-process loop measures.
+  {
+    const core::Stopwatch cold;
+    runner.Run(specs, count, stop);
+    r.cold_s = cold.Seconds();
+    r.cold_steps_per_s = static_cast<double>(steps) / r.cold_s;
+  }
+  steps = 0;
+  // The same seeds under new episode ids: a simulator refuses an attempt it has run before.
+  for (auto& spec : specs) spec.episode_id += static_cast<uint64_t>(episodes);
   // (the runner counts every committed episode's transitions: the same episodes as in-process)
   const double cpu_before = bench::CpuSeconds(children);
   const core::Stopwatch watch;
-  runner.Run(specs, [&](coord::CompletedEpisode&& e) { steps += static_cast<long>(e.transitions.size()); },
-             stop);
-  PipelineResult r;
+  runner.Run(specs, count, stop);
   r.steps_per_s = static_cast<double>(steps) / watch.Seconds();
   r.service_cpu_us_per_step =
       (bench::CpuSeconds(children) - cpu_before) * 1e6 / static_cast<double>(std::max(1L, steps));
@@ -190,6 +212,8 @@ int main(int argc, char** argv) {
   std::printf("in-process (1 thread):  %8.0f steps/s\n", in_process.steps_per_s);
   std::printf("pipeline (5 services):  %8.0f steps/s  (%.2fx in-process)\n", pipe.steps_per_s,
               pipe.steps_per_s / in_process.steps_per_s);
+  std::printf("  the first time, start-up included: %.0f steps/s (%.2fx) in %.2f s\n",
+              pipe.cold_steps_per_s, pipe.cold_steps_per_s / in_process.steps_per_s, pipe.cold_s);
   std::printf("control-step latency:   p50 %.0f us, p99 %.0f us (SensorBatch -> ActionBatch)\n",
               pipe.p50_us, pipe.p99_us);
   // The in-process loop does the same useful work on one busy thread: what the services use
