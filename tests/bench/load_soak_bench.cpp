@@ -203,9 +203,11 @@ int Soak(const SoakOptions& o) {
                                 {"simulator", "perception", "learner"});
   services::EpisodeRunner runner(pipeline.participant, pipeline.peers,
                                  services::RunnerOptions{services::topics::kLearnerActor, 15.0});
-  // More episodes than the soak can run; it ends by time.
+  // More episodes than the soak can run; it ends by time. (Sized for 6,000 steps/s, the soak of
+  // 2026-12-24 ran out of episodes during its last burst once the pipeline ran 7,100: room for
+  // 20,000 now.)
   std::vector<coord::EpisodeSpec> specs;
-  const int episodes = static_cast<int>(o.seconds * 6000.0 / 180.0) + 16;
+  const int episodes = static_cast<int>(o.seconds * 20000.0 / 180.0) + 16;
   for (int i = 0; i < episodes; ++i) {
     specs.push_back({static_cast<uint64_t>(i), core::EpisodeSeed(7, static_cast<uint64_t>(i)),
                      "head/swing", "", "tpm"});

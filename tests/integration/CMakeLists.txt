@@ -15,9 +15,10 @@ foreach(t IN LISTS cli_tests)
   # The security tests run alone: on a CPU saturated by the tests beside them, Fast DDS 2.9
   # sometimes leaves a pair of participants unauthenticated, which the services mend by starting
   # again on a new participant at the cost of a lease (docs/decisions.md), and these tests are
-  # about security, not load.
+  # about security, not load. The scale tests run alone too: one of them puts a CPU hog beside a
+  # run for 3 s, which would load the tests beside it as well.
   set(serial)
-  if(t STREQUAL "security_test")
+  if(t STREQUAL "security_test" OR t STREQUAL "scale_test")
     set(serial RUN_SERIAL)
   endif()
   pursuit_add_gtest(pursuit_${t} LABEL integration TIMEOUT 300 ${serial}

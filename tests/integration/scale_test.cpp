@@ -9,9 +9,18 @@
 #include <chrono>
 #include <thread>
 
+#include <algorithm>
+#include <atomic>
+#include <vector>
+
+#include "../bench/process_cpu.hpp"
+#include "pursuit/core/clock.hpp"
+#include "pursuit/core/seeding.hpp"
 #include "pursuit/services/child_process.hpp"
 #include "pursuit/services/coordinator.hpp"
+#include "pursuit/services/episode_runner.hpp"
 #include "pursuit/services/status_board.hpp"
+#include "pursuit/services/topics.hpp"
 #include "test_support.hpp"
 
 namespace pursuit::testing {
@@ -94,6 +103,94 @@ TEST(Scale, LanesAndSteppingAndTrackingOnTwoThreadsGiveTheSameEpisodes) {
     for (auto& c : children) c.Stop();
   }
   EXPECT_EQ(answers[1], answers[0]);
+}
+
+// The short version of tests/bench/load_soak_bench.cpp: head episodes without a break on 2 x 2
+// envs, a CPU hog (a busy process per core) beside them for 3 s, then quiet again. The run must
+// come back (a livelocked reader, as issue 14 found in Fast DDS's GAP processing, would not) and
+// no service may be left spending more per step than before. The bounds are loose on purpose:
+// other tests share the cores (domain 198).
+TEST(Scale, ARunComesBackFromABurstOfCpuLoadWithNoServiceLeftBusier) {
+  const int domain = 198;
+  services::LocalServices local;
+  local.simulators = 2;
+  local.slots = 2;
+  local.evaluator = false;
+  const std::string logs = FreshDir("burst-logs");
+  auto children = services::StartLocalServices(local, domain, logs, "warn");
+  transport::Participant participant({domain, "burst-test"});
+  services::PeerDirectory peers(participant);
+  services::WaitForServices(peers, {"simulator", "perception", "learner"}, 60.0);
+  services::EpisodeRunner runner(participant, peers,
+                                 services::RunnerOptions{services::topics::kLearnerActor, 15.0});
+  constexpr int kSeconds = 14, kHogFrom = 5, kHogTo = 8;
+  std::vector<coord::EpisodeSpec> specs;  // more than 14 s can run: the run ends by time
+  for (uint64_t i = 0; i < 2000; ++i) {
+    specs.push_back({i, core::EpisodeSeed(5, i), "head/swing", "", "tpm"});
+  }
+  std::atomic<long> steps{0};
+  const double start = core::MonotonicSeconds();
+  services::RunHooks hooks;
+  hooks.on_transitions = [&](std::vector<coord::Transition>&& t) {
+    steps += static_cast<long>(t.size());
+  };
+  hooks.enough = [&] { return core::MonotonicSeconds() - start > kSeconds; };
+  const std::atomic<bool> stop{false};
+  std::thread run([&] { runner.Run(specs, [](coord::CompletedEpisode&&) {}, stop, hooks); });
+  const auto cpu = [&] {
+    std::vector<double> c;
+    for (const auto& p : children) c.push_back(bench::CpuSeconds(p.Pid()));
+    return c;
+  };
+  std::vector<double> rate;
+  std::vector<double> cpu_before_from, cpu_before_to, cpu_after_from;
+  long steps_before_from = 0, steps_before_to = 0, steps_after_from = 0;
+  std::vector<services::ChildProcess> hog;
+  long last = 0;
+  for (int second = 1; second <= kSeconds; ++second) {
+    std::this_thread::sleep_until(std::chrono::steady_clock::now() +
+                                  std::chrono::duration<double>(start + second -
+                                                                core::MonotonicSeconds()));
+    const long now = steps.load();
+    rate.push_back(static_cast<double>(now - last));
+    last = now;
+    if (second == 1) { cpu_before_from = cpu(); steps_before_from = now; }
+    if (second == kHogFrom) {
+      cpu_before_to = cpu();
+      steps_before_to = now;
+      for (unsigned i = 0; i < std::max(1U, std::thread::hardware_concurrency()); ++i) {
+        hog.emplace_back(std::vector<std::string>{"/bin/sh", "-c", "while :; do :; done"},
+                         logs + "/hog.log");
+      }
+    }
+    if (second == kHogTo) {
+      for (auto& h : hog) h.Stop(5.0);
+      hog.clear();
+      cpu_after_from = cpu();
+      steps_after_from = now;
+    }
+  }
+  const std::vector<double> cpu_after_to = cpu();
+  const long steps_after_to = steps.load();
+  run.join();
+  for (auto& c : children) c.Stop();
+  std::vector<double> unloaded(rate.begin() + 1, rate.begin() + kHogFrom - 1);
+  std::sort(unloaded.begin(), unloaded.end());
+  const double unloaded_rate = unloaded[unloaded.size() / 2];
+  const double best_after = *std::max_element(rate.begin() + kHogTo + 1, rate.end());
+  std::printf("unloaded %.0f steps/s, best second after the hog %.0f\n", unloaded_rate,
+              best_after);
+  ASSERT_GT(unloaded_rate, 0.0);
+  EXPECT_GT(best_after, 0.5 * unloaded_rate);
+  for (size_t i = 0; i < children.size(); ++i) {
+    const double before = (cpu_before_to[i] - cpu_before_from[i]) /
+                          static_cast<double>(std::max(1L, steps_before_to - steps_before_from));
+    const double after = (cpu_after_to[i] - cpu_after_from[i]) /
+                         static_cast<double>(std::max(1L, steps_after_to - steps_after_from));
+    std::printf("service %zu: %.1f -> %.1f us per step\n", i, before * 1e6, after * 1e6);
+    // One clock tick (10 ms) over a few thousand steps is a few us: allowed beside the factor.
+    EXPECT_LT(after, 2.0 * before + 10e-6) << "service " << i;
+  }
 }
 
 }  // namespace
