@@ -109,17 +109,18 @@ TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
   const std::string out = FreshDir("fault-stop");
   std::filesystem::remove(out + "-train.log");  // read below; child logs are appended to
   Services services("190", out + "-logs", 2);
+  // 8 episodes of 300 s (4,500 steps): still running well after the 4 s hang below. Of 60 s, 16
+  // took about 2 s once the pipeline ran 7,000 steps/s (2026-12-24).
   ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "190", "--out",
-                      out, "--set", "train.episodes=16", "--set", "eval.scenarios=[]", "--set",
-                      "scenarios.head/swing.episode_s=60"},
+                      out, "--set", "train.episodes=8", "--set", "eval.scenarios=[]", "--set",
+                      "scenarios.head/swing.episode_s=300"},
                      out + "-train.log");
   const pid_t victim = services.processes[0].Pid();
   ASSERT_EQ(SteppedSimulator("190", victim), victim) << "the simulator never started an episode";
   const auto stopped_at = std::chrono::system_clock::now();
   services.processes[0].Signal(SIGSTOP);
   // Hung for 4 s: past the 2 s of heartbeats after which it is dropped, short of the 10 s
-  // participant lease after which DDS itself would forget it, and while the run goes on (16
-  // episodes take about 10 s here).
+  // participant lease after which DDS itself would forget it, and while the run goes on.
   std::this_thread::sleep_for(std::chrono::seconds(4));
   services.processes[0].Signal(SIGCONT);
   const auto rc = train.Wait(180.0);
@@ -130,7 +131,7 @@ TEST(Faults, StoppedSimulatorsEpisodesAreRerunAndItsLateSamplesDropped) {
   EXPECT_GT(detected, 0.0) << "the run never noticed the stopped simulator";
   const auto report = ReadJson(out + "/report.json");
   const auto& t = report["transitions"];
-  ExpectEveryStepOnceAfterARerun(report, 16);
+  ExpectEveryStepOnceAfterARerun(report, 8, 4500);
   // The old attempts' steps after SIGCONT, when any reach the runner before the simulator gets
   // a new episode, are dropped here (the simulator itself ignores actions of envs it no longer
   // runs); the exact counts above show that none was taken.
@@ -148,9 +149,11 @@ TEST(Faults, APerceptionMadeAgainCostsItsEpisodesNoLease) {
   const std::string out = FreshDir("fault-perception");
   std::filesystem::remove(out + "-train.log");
   Services services("156", out + "-logs", 2);
+  // 8 episodes of 300 s (4,500 steps), so that the perception's stop lands mid-run (see the
+  // test above).
   ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "156", "--out",
-                      out, "--set", "train.episodes=16", "--set", "eval.scenarios=[]", "--set",
-                      "scenarios.head/swing.episode_s=60"},
+                      out, "--set", "train.episodes=8", "--set", "eval.scenarios=[]", "--set",
+                      "scenarios.head/swing.episode_s=300"},
                      out + "-train.log");
   ASSERT_NE(SteppedSimulator("156"), 0) << "no simulator started an episode";
   const auto stopped_at = std::chrono::system_clock::now();
@@ -175,20 +178,21 @@ TEST(Faults, APerceptionMadeAgainCostsItsEpisodesNoLease) {
   EXPECT_LT(DetectedAfter(out + "-train.log", stopped_at, " no sample for "), 0.0)
       << "an episode waited out its lease";
   const auto report = ReadJson(out + "/report.json");
-  ExpectEveryStepOnceAfterARerun(report, 16);
+  ExpectEveryStepOnceAfterARerun(report, 8, 4500);
   EXPECT_EQ(report["transitions"]["version_regressions"], 0);
 }
 
 // A simulator can be alive and still never deliver a sample: here no perception serves its
 // frames (perception's --simulators names the other one). Its attempts expire without a sample,
 // it is benched, and the run completes on the other simulator with every transition counted once.
-// Episodes of 60 s (900 steps), enough that the served simulator is still busy when the silent
-// one's second round of 1.5 s leases ends: 16 take it 8 s; under AddressSanitizer, where a step
-// costs several times more, 4 are enough.
+// Episodes of 180 s (2,700 steps), enough that the served simulator is still busy when the
+// silent one's second round of 1.5 s leases ends: 8 take it about 6 s; under AddressSanitizer,
+// where a step costs several times more, 4 are enough. (Of 60 s, 4 were over in 3 s under
+// AddressSanitizer once the pipeline ran faster: CI, 2026-12-24.)
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kUnservedRunEpisodes = 4;
 #else
-constexpr int kUnservedRunEpisodes = 16;
+constexpr int kUnservedRunEpisodes = 8;
 #endif
 
 TEST(Faults, ASimulatorNeverHeardFromIsBenchedAndTheRunCompletesOnTheOther) {
@@ -211,7 +215,7 @@ TEST(Faults, ASimulatorNeverHeardFromIsBenchedAndTheRunCompletesOnTheOther) {
   ChildProcess train({Bin("pursuit"), "train", kExperiment, "--attach", "--domain", "149", "--out",
                       out, "--set", "train.episodes=" + std::to_string(kUnservedRunEpisodes),
                       "--set", "eval.scenarios=[]", "--set",
-                      "services.lease_s=1.5", "--set", "scenarios.head/swing.episode_s=60"},
+                      "services.lease_s=1.5", "--set", "scenarios.head/swing.episode_s=180"},
                      train_log);
   const auto rc = train.Wait(240.0);
   ASSERT_TRUE(rc.has_value()) << "the run did not end\n" << ReadText(train_log);
@@ -219,7 +223,7 @@ TEST(Faults, ASimulatorNeverHeardFromIsBenchedAndTheRunCompletesOnTheOther) {
   const auto report = ReadJson(out + "/report.json");
   const auto& t = report["transitions"];
   EXPECT_EQ(report["episodes"], kUnservedRunEpisodes);
-  EXPECT_EQ(report["env_steps"], kUnservedRunEpisodes * 900);
+  EXPECT_EQ(report["env_steps"], kUnservedRunEpisodes * 2700);
   EXPECT_EQ(t["published"], report["env_steps"]);
   EXPECT_EQ(t["received_by_learners"], report["env_steps"]);
   EXPECT_EQ(t["duplicates_at_learners"], 0);
