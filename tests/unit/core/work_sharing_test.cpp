@@ -24,21 +24,25 @@ TEST(WorkSharing, EveryItemOfEveryBatchRunsExactlyOnce) {
 
 TEST(WorkSharing, AHelperTakesAnItemWhileTheCallerIsBusy) {
   WorkSharing pool(2);
-  std::promise<void> second_ran;
-  auto second = second_ran.get_future();
+  std::atomic<int> started{0};
   std::vector<std::thread::id> ran_on(2);
-  const auto caller = std::this_thread::get_id();
+  std::vector<char> saw_both(2, 0);  // not vector<bool>: its elements share bytes
   pool.Run(2, [&](size_t i) {
     ran_on[i] = std::this_thread::get_id();
-    if (i == 0) {
-      // The caller claims item 0 first and holds it until item 1 has run elsewhere.
-      EXPECT_EQ(second.wait_for(std::chrono::seconds(5)), std::future_status::ready);
-    } else {
-      second_ran.set_value();
+    // Each item holds its thread until the other item has started: on one thread alone this
+    // would wait out the 5 s. Either thread may take either item (a helper already awake can
+    // claim the first).
+    started.fetch_add(1);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (started.load() < 2 && std::chrono::steady_clock::now() < until) {
+      std::this_thread::yield();
     }
+    saw_both[i] = started.load() == 2 ? 1 : 0;
   });
-  EXPECT_EQ(ran_on[0], caller);
-  EXPECT_NE(ran_on[1], caller);
+  EXPECT_TRUE(saw_both[0] == 1 && saw_both[1] == 1);
+  EXPECT_NE(ran_on[0], ran_on[1]);
+  const auto caller = std::this_thread::get_id();
+  EXPECT_TRUE(ran_on[0] == caller || ran_on[1] == caller);
 }
 
 TEST(WorkSharing, TheCallerDoesNotWaitForAHelperThatHasNotStarted) {
