@@ -231,7 +231,12 @@ void SimulatorService::OnActions(std::vector<msg::ActionBatch>&& batches,
       latency_.Add(static_cast<double>(core::MonotonicNanos() - batch.frame_publish_ns()) / 1e3);
     }
     for (const auto& row : batch.rows()) {
-      Slot* slot = Accept(row, writers[i]);
+      Slot* slot = nullptr;
+      try {
+        slot = Accept(row, writers[i]);
+      } catch (const std::exception& e) {  // never across the DDS callback
+        core::Logger("simulator")->error("action for env {}: {}", row.env_id(), e.what());
+      }
       if (slot != nullptr) {
         SlotStep& step = steps.emplace_back();
         step.slot = slot;
