@@ -16,7 +16,7 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w,
                                 "epsilon", "update", "advantage_k_per_second", "exploration_std",
                                 "replay_capacity", "publish_every", "target_sync_every", "seed",
                                 "state_scale", "state_offset", "inputs", "reward", "optimizer",
-                                "td_error_clip"};
+                                "td_error_clip", "double_q"};
   keys.insert(keys.end(), also.begin(), also.end());
   n.RejectUnknownKeys(keys);
   w.wires = n.GetInt("wires", w.wires, 1, 256);
@@ -36,6 +36,12 @@ void ApplyWfnn(const core::ConfigNode& n, learn::WfnnConfig& w,
   w.optimizer = learn::ParseWfnnOptimizer(
       n.GetChoice("optimizer", WfnnOptimizerName(w.optimizer), {"sgd", "adam"}));
   w.td_error_clip = n.GetDouble("td_error_clip", w.td_error_clip, 0.0, 1e6);
+  w.double_q = n.GetBool("double_q", w.double_q);
+  if (w.double_q && w.target_sync_every == 0) {
+    n.Problems().Add(n.Where("double_q") +
+                     ": double_q needs a target network (target_sync_every > 0), and "
+                     "target_sync_every is 0");
+  }
   w.seed = static_cast<uint64_t>(n.GetInt("seed", static_cast<int>(w.seed), 0, 2147483647));
   w.state_scale = n.GetDoubleList("state_scale", w.state_scale);
   w.state_offset = n.GetDoubleList("state_offset", w.state_offset);

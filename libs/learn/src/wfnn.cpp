@@ -136,8 +136,11 @@ void WfnnLearner::UpdateLocked(const ReplayTransition& t, WfnnTrainStats& stats)
   const bool use_target = config_.target_sync_every > 0;
   const Mlp& bootstrap = use_target ? target_net_ : learner_net_;
   const WfnnForward here = q_.Forward(learner_net_, t.observation);
-  const double next_best =
-      t.terminated ? 0.0 : q_.Forward(bootstrap, t.next_observation).wires.values.maxCoeff();
+  double next_best = 0.0;
+  if (!t.terminated) {
+    next_best = config_.double_q ? q_.ValueOfChoice(learner_net_, bootstrap, t.next_observation)
+                                 : q_.Forward(bootstrap, t.next_observation).wires.values.maxCoeff();
+  }
   double current_best = 0.0;
   if (config_.update == WfnnUpdate::kAdvantage) {
     current_best = use_target ? q_.Forward(target_net_, t.observation).wires.values.maxCoeff()

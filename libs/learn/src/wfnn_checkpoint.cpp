@@ -21,6 +21,8 @@ using codec::ByteWriter;
 constexpr std::size_t kMagicSize = kWfnnMagic.size();
 // Format 1 ended the config at its seed: plain SGD, no TD-error clipping.
 constexpr uint32_t kFormatBeforeOptimizer = 1;
+// Format 2 ended it at td_error_clip: no double Q-learning.
+constexpr uint32_t kFormatBeforeDoubleQ = 2;
 
 void PutVector(ByteWriter& w, const std::vector<double>& v) {
   w.Put<uint32_t>(static_cast<uint32_t>(v.size()));
@@ -70,6 +72,7 @@ void PutConfig(ByteWriter& w, const WfnnConfig& c) {
   w.Put<uint64_t>(c.seed);
   w.PutString(WfnnOptimizerName(c.optimizer));
   w.Put<double>(c.td_error_clip);
+  w.Put<uint8_t>(c.double_q ? 1 : 0);
 }
 
 WfnnConfig GetConfig(ByteReader& r, uint32_t version) {
@@ -97,6 +100,10 @@ WfnnConfig GetConfig(ByteReader& r, uint32_t version) {
   if (version == kFormatBeforeOptimizer) return c;
   c.optimizer = GetName(r, "config.optimizer", ParseWfnnOptimizer);
   c.td_error_clip = r.Get<double>("config.td_error_clip");
+  if (version == kFormatBeforeDoubleQ) return c;
+  const auto double_q = r.Get<uint8_t>("config.double_q");
+  if (double_q > 1) r.Fail("config.double_q is " + std::to_string(double_q) + ", expected 0 or 1");
+  c.double_q = double_q == 1;
   return c;
 }
 
@@ -214,9 +221,10 @@ std::unique_ptr<WfnnLearner> WfnnLearner::Deserialize(const std::string& bytes) 
   }
   r.GetRaw(kMagicSize, "magic");
   const auto version = r.Get<uint32_t>("format version");
-  if (version != kWfnnFormatVersion && version != kFormatBeforeOptimizer) {
+  if (version != kWfnnFormatVersion && version != kFormatBeforeDoubleQ &&
+      version != kFormatBeforeOptimizer) {
     r.Fail("format version " + std::to_string(version) + " is not supported (this build reads " +
-           std::to_string(kFormatBeforeOptimizer) + " and " + std::to_string(kWfnnFormatVersion) +
+           std::to_string(kFormatBeforeOptimizer) + " to " + std::to_string(kWfnnFormatVersion) +
            ")");
   }
   const auto total = r.Get<uint64_t>("total size");

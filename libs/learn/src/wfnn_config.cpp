@@ -90,6 +90,9 @@ std::vector<std::string> ValidateWfnnConfig(const WfnnConfig& c) {
        "target_sync_every must be >= 0, got " + std::to_string(c.target_sync_every));
   need(finite(c.td_error_clip) && c.td_error_clip >= 0.0,
        "td_error_clip must be >= 0 (0: no clipping), got " + std::to_string(c.td_error_clip));
+  need(!c.double_q || c.target_sync_every > 0,
+       "double_q needs a target network (target_sync_every > 0), got target_sync_every " +
+           std::to_string(c.target_sync_every));
   return problems;
 }
 

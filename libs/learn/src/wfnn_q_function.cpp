@@ -133,6 +133,14 @@ Eigen::VectorXd WfnnQFunction::BestValues(const Mlp& net, const Matrix& observat
   return best;
 }
 
+double WfnnQFunction::ValueOfChoice(const Mlp& chooser, const Mlp& evaluator,
+                                     const Eigen::VectorXd& observation) const {
+  const WireSet chosen = Forward(chooser, observation).wires;
+  const WireSet valued = Forward(evaluator, observation).wires;
+  return WireFitValue(valued.actions, valued.values,
+                      chosen.actions.row(BestWire(chosen.values)).transpose(), fit_);
+}
+
 double WfnnQFunction::Value(const Mlp& net, const Eigen::VectorXd& observation,
                             const Eigen::VectorXd& action) const {
   const WfnnForward f = Forward(net, observation);

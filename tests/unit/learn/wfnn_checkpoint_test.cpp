@@ -104,27 +104,72 @@ TEST(WfnnCheckpoint, AdamStateAndTheClipRoundTripAndTrainingContinuesIdentically
   ExpectSameState(*original, *restored);  // only if Adam's moments and step count came back
 }
 
+// `current` (this build's format) as an older format would have written it: the config's last
+// `dropped` bytes, from `at` on, taken out, and the header's version, size and hash mended.
+std::string AsOlderFormat(const std::string& current, std::size_t at, std::size_t dropped,
+                          uint32_t version) {
+  std::string older = current;
+  older.erase(at, dropped);
+  std::memcpy(older.data() + 12, &version, sizeof(version));
+  const uint64_t total = older.size();
+  std::memcpy(older.data() + 16, &total, sizeof(total));
+  const uint64_t hash = codec::Fnv1a64(std::string_view(older.data(), older.size() - 8));
+  std::memcpy(older.data() + older.size() - 8, &hash, sizeof(hash));
+  return older;
+}
+
+// Where the config's optimizer name starts ("sgd"; the config's fields after it: the clip
+// (f64) and double_q (u8)).
+std::size_t OptimizerField(const std::string& bytes) {
+  return bytes.find(std::string("\x03\0\0\0sgd", 7));
+}
+constexpr std::size_t kOptimizerFieldSize = 7;
+
 // Checkpoints written before the optimizer and clip keys (format 1) still load, as plain SGD
-// without clipping. Format 1 is format 2 without the config's last two fields.
+// without clipping or double Q-learning. Format 1 is format 3 without the config's last three
+// fields.
 TEST(WfnnCheckpoint, AFormatOneCheckpointLoadsAsPlainSgd) {
   const auto original = TrainedLearner();
-  const std::string v2 = original->Serialize();
-  const std::string sgd_field = std::string("\x03\0\0\0sgd", 7);
-  const std::size_t at = v2.find(sgd_field);  // the config's optimizer comes first
+  const std::string v3 = original->Serialize();
+  const std::size_t at = OptimizerField(v3);
   ASSERT_NE(at, std::string::npos);
-  std::string v1 = v2;
-  v1.erase(at, sgd_field.size() + sizeof(double));
-  const uint32_t one = 1;
-  std::memcpy(v1.data() + 12, &one, sizeof(one));
-  const uint64_t total = v1.size();
-  std::memcpy(v1.data() + 16, &total, sizeof(total));
-  const uint64_t hash = codec::Fnv1a64(std::string_view(v1.data(), v1.size() - 8));
-  std::memcpy(v1.data() + v1.size() - 8, &hash, sizeof(hash));
+  const std::string v1 = AsOlderFormat(v3, at, kOptimizerFieldSize + sizeof(double) + 1, 1);
   const auto restored = WfnnLearner::Deserialize(v1);
   EXPECT_EQ(restored->Config().optimizer, WfnnOptimizer::kSgd);
   EXPECT_EQ(restored->Config().td_error_clip, 0.0);
+  EXPECT_FALSE(restored->Config().double_q);
   ExpectSameState(*original, *restored);
-  EXPECT_EQ(restored->Serialize(), v2);
+  EXPECT_EQ(restored->Serialize(), v3);
+}
+
+// Format 2 (before double_q) loads without double Q-learning and keeps its optimizer and clip.
+TEST(WfnnCheckpoint, AFormatTwoCheckpointLoadsWithoutDoubleQ) {
+  WfnnConfig config;
+  config.td_error_clip = 2.0;
+  const auto original = TrainedLearner(config);
+  const std::string v3 = original->Serialize();
+  const std::size_t at = OptimizerField(v3);
+  ASSERT_NE(at, std::string::npos);
+  const std::string v2 = AsOlderFormat(v3, at + kOptimizerFieldSize + sizeof(double), 1, 2);
+  const auto restored = WfnnLearner::Deserialize(v2);
+  EXPECT_EQ(restored->Config().td_error_clip, 2.0);
+  EXPECT_FALSE(restored->Config().double_q);
+  ExpectSameState(*original, *restored);
+  EXPECT_EQ(restored->Serialize(), v3);
+}
+
+TEST(WfnnCheckpoint, DoubleQRoundTripsAndTrainingContinuesIdentically) {
+  WfnnConfig config;
+  config.target_sync_every = 40;
+  config.double_q = true;
+  const auto original = TrainedLearner(config);
+  const std::string bytes = original->Serialize();
+  const auto restored = WfnnLearner::Deserialize(bytes);
+  EXPECT_TRUE(restored->Config().double_q);
+  EXPECT_EQ(restored->Serialize(), bytes);
+  original->TrainSteps(200);
+  restored->TrainSteps(200);
+  ExpectSameState(*original, *restored);
 }
 
 TEST(WfnnCheckpoint, KeepsTheExplorationSwitch) {

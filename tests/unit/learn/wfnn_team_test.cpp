@@ -228,6 +228,18 @@ TEST(WfnnTeam, BadTeamsAreRefusedNamingTheKey) {
             std::string::npos);
   EXPECT_NE(Problems("learner: {wfnn: {}}").find("learner.team names no members"),
             std::string::npos);
+  EXPECT_NE(Problems("learner: {team: {members: {a: {double_q: true}}}}")
+                .find("double_q needs a target network (target_sync_every > 0)"),
+            std::string::npos);
+}
+
+TEST(WfnnTeam, AMemberTakesDoubleQWithItsTargetNetwork) {
+  LearnerConfigs configs = Read(kTeam, {"learner.team.members.chaser.double_q=true",
+                                        "learner.team.members.chaser.target_sync_every=100"});
+  ASSERT_EQ(FitLearners(configs, TeamSpec(), "wfnn-team"), "");
+  EXPECT_TRUE(configs.wfnn_team.members[0].wfnn.double_q);
+  EXPECT_EQ(configs.wfnn_team.members[0].wfnn.target_sync_every, 100);
+  EXPECT_FALSE(configs.wfnn_team.members[1].wfnn.double_q);
 }
 
 }  // namespace

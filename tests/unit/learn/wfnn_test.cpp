@@ -81,6 +81,35 @@ TEST(WfnnConfig, DefaultsAreValidAndProblemsAreAllReported) {
   negative_clip.td_error_clip = -1.0;
   ASSERT_EQ(ValidateWfnnConfig(negative_clip).size(), 1u);
   EXPECT_NE(ValidateWfnnConfig(negative_clip)[0].find("td_error_clip"), std::string::npos);
+  WfnnConfig double_q_alone;
+  double_q_alone.double_q = true;  // without a target network there is no second estimate
+  ASSERT_EQ(ValidateWfnnConfig(double_q_alone).size(), 1u);
+  EXPECT_NE(ValidateWfnnConfig(double_q_alone)[0].find("target_sync_every"), std::string::npos);
+  double_q_alone.target_sync_every = 100;
+  EXPECT_TRUE(ValidateWfnnConfig(double_q_alone).empty());
+}
+
+// Double Q-learning's bootstrap: the chooser's best wire, valued by the evaluator's wires.
+TEST(WfnnQFunction, ValueOfChoiceIsTheEvaluatorsQAtTheChoosersBestWire) {
+  WfnnConfig config;
+  config.action_size = 2;
+  config.action_low = {-1.0, -1.0};
+  config.action_high = {1.0, 1.0};
+  const WfnnQFunction q(config);
+  std::mt19937_64 rng(3);
+  const Mlp chooser = q.MakeNetwork(rng);
+  const Mlp evaluator = q.MakeNetwork(rng);
+  for (const double theta : {-0.5, 0.1, 0.6}) {
+    const Eigen::VectorXd x = Vec({theta, 0.3, -20.0, 50.0, 1.0});
+    const WireSet chosen = q.Forward(chooser, x).wires;
+    const Eigen::VectorXd u = q.PhysicalAction(chosen.actions.row(BestWire(chosen.values)).transpose());
+    EXPECT_NEAR(q.ValueOfChoice(chooser, evaluator, x), q.Value(evaluator, x, u), 1e-12);
+    // Wire-fitting averages the wires' values, so the choice never beats the evaluator's best;
+    // chosen by the evaluator itself, it is that best (to the fitter's epsilon).
+    const double best = q.Forward(evaluator, x).wires.values.maxCoeff();
+    EXPECT_LE(q.ValueOfChoice(chooser, evaluator, x), best + 1e-12);
+    EXPECT_NEAR(q.ValueOfChoice(evaluator, evaluator, x), best, 1e-4);
+  }
 }
 
 TEST(WfnnQFunction, ScalesStatesAndMapsActionsIntoBounds) {
@@ -401,6 +430,24 @@ TEST(WfnnLearner, AdamLearnsTheTinyProblem) {
   learner.TrainSteps(6000);
   const double trained = TinyProblemGreedyError(learner);
   std::printf("tiny problem, adam: mean |x + u*| untrained %.3f, trained %.3f\n", untrained,
+              trained);
+  EXPECT_GT(untrained, 0.3);
+  EXPECT_LT(trained, 0.1);
+}
+
+// With a target network and double Q-learning, the learner still learns the tiny problem.
+TEST(WfnnLearner, DoubleQLearnsTheTinyProblem) {
+  WfnnConfig config = TinyProblemConfig();
+  config.learning_rate = 0.001;
+  config.optimizer = WfnnOptimizer::kAdam;
+  config.target_sync_every = 200;
+  config.double_q = true;
+  WfnnLearner learner(config);
+  AddTinyProblemExperience(learner);
+  const double untrained = TinyProblemGreedyError(learner);
+  learner.TrainSteps(6000);
+  const double trained = TinyProblemGreedyError(learner);
+  std::printf("tiny problem, double Q: mean |x + u*| untrained %.3f, trained %.3f\n", untrained,
               trained);
   EXPECT_GT(untrained, 0.3);
   EXPECT_LT(trained, 0.1);

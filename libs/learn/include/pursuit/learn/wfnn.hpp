@@ -24,7 +24,8 @@
 // Checkpoint format (Serialize/Deserialize, little-endian binary, version kWfnnFormatVersion):
 //   "pursuit-wfnn" | u32 format version | u64 total bytes | str algorithm "wfnn" |
 //   i32 state size | i32 action size | config (every WfnnConfig field, in declaration order;
-//   version 1, before optimizer and td_error_clip, is read with sgd and no clipping) |
+//   version 1, before optimizer and td_error_clip, is read with sgd and no clipping; version 2,
+//   before double_q (u8), without double Q-learning) |
 //   networks: learner, acting, target (i32 inputs, hidden, outputs, u64 count, f64 parameters) |
 //   u32 acting version | str optimiser "sgd" or "adam" | u64 optimiser state count + f64s
 //   (sgd: none; adam: its step count, then m and v per parameter) |
@@ -55,7 +56,7 @@ namespace pursuit::learn {
 
 inline constexpr std::string_view kWfnnAlgorithm = "wfnn";
 inline constexpr std::string_view kWfnnMagic = "pursuit-wfnn";
-inline constexpr uint32_t kWfnnFormatVersion = 2;
+inline constexpr uint32_t kWfnnFormatVersion = 3;
 
 struct WfnnTrainStats {
   int updates = 0;         // SGD updates done (0 when the replay buffer is empty)

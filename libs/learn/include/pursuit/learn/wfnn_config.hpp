@@ -103,6 +103,11 @@ struct WfnnConfig {
   // clipped to [-c, c], so that one large error (a lost-target penalty) cannot throw the weights
   // far in one step.
   double td_error_clip = 0.0;
+  // false: bootstrap with max_u' Q(x', u') of the bootstrap network (the seeds). true (needs
+  // target_sync_every > 0): double Q-learning, the learner network picks u' (its best wire) and
+  // the target network values it by wire-fitting, Q_target(x', u'); a max over one noisy
+  // network's wires overestimates, and the overestimate is carried back by every update.
+  bool double_q = false;
 
   // k of eq. (3).
   double AdvantageK() const { return advantage_k_per_second * control_period_s; }

@@ -77,6 +77,11 @@ class WfnnQFunction {
   Matrix GreedyActions(const Mlp& net, const Matrix& observations) const;
   // max_u Q(x, u) = best wire's q, one entry per observation row.
   Eigen::VectorXd BestValues(const Mlp& net, const Matrix& observations) const;
+  // Double Q-learning's bootstrap value: `evaluator`'s Q(x, u*) by wire-fitting at u*, the best
+  // wire of `chooser` at x. Never above `evaluator`'s best wire (wire-fitting averages the wires'
+  // values); with chooser = evaluator it is that best wire's value (to the fitter's epsilon).
+  double ValueOfChoice(const Mlp& chooser, const Mlp& evaluator,
+                       const Eigen::VectorXd& observation) const;
   // Q(x, u) by wire-fitting, `action` in physical units.
   double Value(const Mlp& net, const Eigen::VectorXd& observation,
                const Eigen::VectorXd& action) const;
