@@ -4,8 +4,9 @@
 // to the goal position within the 12 s episode than the same learner untrained (the same seed's
 // initial weights, no replay update), and sooner on average, failures counted as the episode's
 // 12 s. The trained servo is the experiment's best checkpoint on held-out episodes
-// (eval.keep_best; Adam and the Huber loss). sync_replay makes the run repeat exactly. Seed 1 gave
-// 1.0 success (1.63 s to goal) against 0.2 (1.55 s, targets that began near the goal) untrained:
+// (eval.keep_best, a point every 4 episodes; Adam, the Huber loss, double Q-learning). sync_replay
+// makes the run repeat exactly. Seed 1 gave 1.0 success (2.04 s to goal; 1.63 s with the file's
+// settings before 2026-12-25) against 0.2 (1.55 s, targets that began near the goal) untrained:
 // docs/results/mobile.md.
 #include <gtest/gtest.h>
 
