@@ -418,39 +418,39 @@ TEST(WfnnLearner, QLearningFindsTheOptimumOfATinyProblem) {
   EXPECT_LT(trained, 0.1);
 }
 
-// Adam takes the same TD gradients as SGD and learns the tiny problem too, with a tenth of
-// SGD's updates.
-TEST(WfnnLearner, AdamLearnsTheTinyProblem) {
-  WfnnConfig config = TinyProblemConfig();
-  config.learning_rate = 0.001;
-  config.optimizer = WfnnOptimizer::kAdam;
+// Trains `config` on the tiny problem for `updates` and checks that it learned it; `what` names
+// the variant in the printed figures.
+void ExpectLearnsTheTinyProblem(const WfnnConfig& config, int updates, const char* what) {
   WfnnLearner learner(config);
   AddTinyProblemExperience(learner);
   const double untrained = TinyProblemGreedyError(learner);
-  learner.TrainSteps(6000);
+  learner.TrainSteps(updates);
   const double trained = TinyProblemGreedyError(learner);
-  std::printf("tiny problem, adam: mean |x + u*| untrained %.3f, trained %.3f\n", untrained,
+  std::printf("tiny problem, %s: mean |x + u*| untrained %.3f, trained %.3f\n", what, untrained,
               trained);
   EXPECT_GT(untrained, 0.3);
   EXPECT_LT(trained, 0.1);
 }
 
-// With a target network and double Q-learning, the learner still learns the tiny problem.
-TEST(WfnnLearner, DoubleQLearnsTheTinyProblem) {
+WfnnConfig TinyProblemAdamConfig() {
   WfnnConfig config = TinyProblemConfig();
   config.learning_rate = 0.001;
   config.optimizer = WfnnOptimizer::kAdam;
+  return config;
+}
+
+// Adam takes the same TD gradients as SGD and learns the tiny problem too, with a tenth of
+// SGD's updates.
+TEST(WfnnLearner, AdamLearnsTheTinyProblem) {
+  ExpectLearnsTheTinyProblem(TinyProblemAdamConfig(), 6000, "adam");
+}
+
+// With a target network and double Q-learning, the learner still learns the tiny problem.
+TEST(WfnnLearner, DoubleQLearnsTheTinyProblem) {
+  WfnnConfig config = TinyProblemAdamConfig();
   config.target_sync_every = 200;
   config.double_q = true;
-  WfnnLearner learner(config);
-  AddTinyProblemExperience(learner);
-  const double untrained = TinyProblemGreedyError(learner);
-  learner.TrainSteps(6000);
-  const double trained = TinyProblemGreedyError(learner);
-  std::printf("tiny problem, double Q: mean |x + u*| untrained %.3f, trained %.3f\n", untrained,
-              trained);
-  EXPECT_GT(untrained, 0.3);
-  EXPECT_LT(trained, 0.1);
+  ExpectLearnsTheTinyProblem(config, 6000, "adam, double Q");
 }
 
 // Act must not wait for training: while one long TrainSteps batch runs on another thread (holding
