@@ -5,11 +5,13 @@
 // Domains 160-162.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -50,6 +52,9 @@ constexpr double kGrowthBoundMiB = 1024.0;
 #else
 constexpr double kGrowthBoundMiB = 512.0;
 #endif
+
+// The services of Services, in the order of its processes.
+const std::vector<std::string> kServiceKinds{"simulator", "perception", "learner", "evaluator"};
 
 struct Services {
   std::vector<ChildProcess> processes;
@@ -211,7 +216,41 @@ TEST(HostilePeers, AFloodLeavesTheServicesRunningWithinBoundedMemory) {
       {Bin("pursuit_rogue_peer"), "--domain", "162", "--seconds", "15", "--flood"}));
   ASSERT_EQ(flood.exit_code, 0) << flood.output;
   std::printf("the flood: %s", flood.output.c_str());
+  const auto flood_ended = std::chrono::steady_clock::now();
   services.ExpectRunningWithinBoundedMemory("the flood");
+  // Every service is heard again by a participant that joins after the flood, as a user's next
+  // command is: each `pursuit status` of StatusOf is a new participant, tried for up to 60 s. The
+  // run below waits 30 s for its services. In one CI run under AddressSanitizer (2026-12-25) it
+  // started at once and did not discover the learner in those 30 s, though the learner ran; 22
+  // runs here did not repeat it (docs/hostile-peers.md). A service not heard in 60 s fails here,
+  // and its threads' stacks are written beside its log.
+  std::set<std::string> heard;
+  StatusUntil(
+      "162", "--json",
+      [&](const std::string& status_out) {
+        heard.clear();
+        const auto start = status_out.find("[\n");
+        if (start == std::string::npos) return false;
+        for (const auto& s : nlohmann::json::parse(status_out.substr(start))) {
+          if (s["schema_ok"] == true) heard.insert(s["kind"].get<std::string>());
+        }
+        return std::all_of(kServiceKinds.begin(), kServiceKinds.end(),
+                           [&](const std::string& k) { return heard.count(k) != 0; });
+      },
+      60.0);
+  bool all_heard = true;
+  for (size_t i = 0; i < kServiceKinds.size(); ++i) {
+    if (heard.count(kServiceKinds[i]) != 0) continue;
+    all_heard = false;
+    const std::string stacks = out + "-logs/" + kServiceKinds[i] + "-stacks.txt";
+    RunCommand("gdb -p " + std::to_string(services.processes[i].Pid()) +
+               " -batch -ex 'thread apply all bt' > " + stacks + " 2>&1");
+    ADD_FAILURE() << "the " << kServiceKinds[i] << " was not heard within 60 s of the flood; its "
+                  << "threads: " << stacks;
+  }
+  if (!all_heard) return;
+  const std::chrono::duration<double> heard_after = std::chrono::steady_clock::now() - flood_ended;
+  std::printf("every service heard again %.1f s after the flood\n", heard_after.count());
   const auto report = Train("162", out);
   EXPECT_EQ(report["episodes"], 8);
 }
