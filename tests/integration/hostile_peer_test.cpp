@@ -107,6 +107,13 @@ nlohmann::json Train(const std::string& domain, const std::string& out) {
   return ReadJson(out + "/report.json");
 }
 
+// The services listed by `pursuit status --json` (its JSON comes after any log lines).
+nlohmann::json StatusList(const std::string& status_out) {
+  const auto start = status_out.find("[\n");
+  if (start == std::string::npos) return nlohmann::json::array();
+  return nlohmann::json::parse(status_out.substr(start));
+}
+
 // Every service of `kind` on the domain, from `pursuit status --json`.
 std::vector<nlohmann::json> StatusOf(const std::string& domain, const std::string& kind) {
   std::vector<nlohmann::json> found;
@@ -114,9 +121,7 @@ std::vector<nlohmann::json> StatusOf(const std::string& domain, const std::strin
       domain, "--json",
       [&](const std::string& out) {
         found.clear();
-        const auto start = out.find("[\n");  // the JSON, after any log lines
-        if (start == std::string::npos) return false;
-        for (const auto& s : nlohmann::json::parse(out.substr(start))) {
+        for (const auto& s : StatusList(out)) {
           if (s["kind"] == kind) found.push_back(s);
         }
         return !found.empty();
@@ -181,9 +186,7 @@ TEST(HostilePeers, ARunBesideARogueGivesTheSameReturnsAndEveryServiceCountsWhatI
   StatusUntil(
       "161", "--json",
       [&](const std::string& status_out) {
-        const auto start = status_out.find("[\n");
-        if (start == std::string::npos) return false;
-        for (const auto& s : nlohmann::json::parse(status_out.substr(start))) {
+        for (const auto& s : StatusList(status_out)) {
           if (s["kind"] == "simulator" && s["schema_ok"] == false) foreign_listed = true;
         }
         return foreign_listed;
@@ -229,9 +232,7 @@ TEST(HostilePeers, AFloodLeavesTheServicesRunningWithinBoundedMemory) {
       "162", "--json",
       [&](const std::string& status_out) {
         heard.clear();
-        const auto start = status_out.find("[\n");
-        if (start == std::string::npos) return false;
-        for (const auto& s : nlohmann::json::parse(status_out.substr(start))) {
+        for (const auto& s : StatusList(status_out)) {
           if (s["schema_ok"] == true) heard.insert(s["kind"].get<std::string>());
         }
         return std::all_of(kServiceKinds.begin(), kServiceKinds.end(),
