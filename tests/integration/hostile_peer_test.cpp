@@ -222,11 +222,11 @@ TEST(HostilePeers, AFloodLeavesTheServicesRunningWithinBoundedMemory) {
   const auto flood_ended = std::chrono::steady_clock::now();
   services.ExpectRunningWithinBoundedMemory("the flood");
   // Every service is heard again by a participant that joins after the flood, as a user's next
-  // command is: each `pursuit status` of StatusOf is a new participant, tried for up to 60 s. The
-  // run below waits 30 s for its services. In one CI run under AddressSanitizer (2026-12-25) it
-  // started at once and did not discover the learner in those 30 s, though the learner ran; 22
-  // runs here did not repeat it (docs/hostile-peers.md). A service not heard in 60 s fails here,
-  // and its threads' stacks are written beside its log.
+  // command is: each `pursuit status` that StatusUntil runs is a new participant, tried for up
+  // to 60 s. The run below waits 30 s for its services. In one CI run under AddressSanitizer
+  // (2026-12-25) it started at once and did not discover the learner in those 30 s, though the
+  // learner ran; 22 runs here did not repeat it (docs/hostile-peers.md). A service not heard in
+  // 60 s fails here, and its threads' stacks are written beside its log.
   std::set<std::string> heard;
   StatusUntil(
       "162", "--json",
